@@ -32,6 +32,7 @@ import numpy as np
 import viser
 
 from . import gui_state as gs
+from .app_studies import StudiesPanel
 from .export import figure_bytes
 from .robot import N_JOINTS, REGION_NAMES
 
@@ -195,6 +196,9 @@ class Session:
             self.gui_export_png.on_click(lambda event: self._on_export("png"))
             self.gui_export_svg = gui.add_button("Export SVG")
             self.gui_export_svg.on_click(lambda event: self._on_export("svg"))
+
+        #: WF area against the dragged parameter, Sweep and Optimise.
+        self.studies = StudiesPanel(self)
 
     def _guarded(self, handler: Callable[..., None], key: object) -> Callable[[Any], None]:
         """Wrap a per-control handler: ignore programmatic updates, stamp the arrival."""
@@ -439,6 +443,7 @@ class Session:
             if not 1 / _REFIT_RATIO < reach / max(self._fitted_reach, 1e-9) < _REFIT_RATIO:
                 self._fit_camera(reach)
             self.frame = frame
+            self.studies.on_frame(frame)
             self._status_line(frame)
         self.target.flush()
 
@@ -598,7 +603,8 @@ class Session:
             self._fitted_reach = 0.0
 
     def close(self) -> None:
-        """Stop the worker thread."""
+        """Stop the worker thread and any design-study job."""
+        self.studies.close()
         self.worker.close()
 
     @property

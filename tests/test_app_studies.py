@@ -75,7 +75,7 @@ def test_sweep_tells_the_story_of_fig2(session: Session) -> None:
     at = {round(float(v), 1): (a, n) for v, a, n in zip(x, area, pieces)}
     assert at[150.0][0] < at[100.0][0]
     assert at[100.0][1] == 1 and at[90.0][1] == 2
-    assert "splits between" in panel.gui_story.content
+    assert "2 → 1 pieces between" in panel.gui_story.content
     assert "Sweep done" in panel.gui_job.content and not panel.gui_cancel.visible
 
 

@@ -106,7 +106,7 @@ def test_curve_summary_reports_peak_and_split() -> None:
         curve.observe(st.with_parameter(FIG1, "A3", a), area, n)
     text = st.curve_summary(curve, st.with_parameter(FIG1, "A3", 80), 4.0, 2)
     assert "Peak so far 5.3000 at 100.0°" in text
-    assert "WF splits between 95.0° and 100.0°" in text
+    assert "2 → 1 pieces between 95.0° and 100.0°" in text
     assert "Press Sweep" not in text
 
 

@@ -64,6 +64,8 @@ DEFAULT_PARAMETER = "A3"
 SWEEP_POINTS = 73
 #: Most points one curve keeps (a long drag adds one per computed frame).
 MAX_CURVE_POINTS = 4000
+#: Changes of WF's number of pieces the curve's summary lists.
+_MAX_TRANSITIONS = 4
 #: Values closer than this (degrees or length units) are one point of a curve.
 _VALUE_DIGITS = 9
 #: Seconds between progress messages from the optimiser process.
@@ -356,6 +358,8 @@ class AreaCurve:
 def curve_summary(curve: AreaCurve, design: Design, area: float, pieces: int) -> str:
     """One markdown paragraph telling the curve's story: now, peak, where WF splits.
 
+    The changes of WF's number of pieces are listed in increasing parameter order.
+
     Examples
     --------
     >>> from ftws.gui_state import PRESETS
@@ -366,7 +370,7 @@ def curve_summary(curve: AreaCurve, design: Design, area: float, pieces: int) ->
     >>> for line in curve_summary(curve, with_parameter(d, "A3", 90), 4.9, 2).splitlines():
     ...     print(line.strip())
     **A3 = 90.0°**: WF 4.9000 in 2 pieces
-    Peak so far 5.2900 at 100.0° (1 piece) · WF splits between 90.0° and 100.0°
+    Peak so far 5.2900 at 100.0° (1 piece) · 2 → 1 pieces between 90.0° and 100.0°
     """
     unit = "" if curve.vary[0] == "L" else "°"
     value = parameter_value(design, curve.vary)
@@ -381,9 +385,12 @@ def curve_summary(curve: AreaCurve, design: Design, area: float, pieces: int) ->
         f"Peak so far {areas[best]:.4f} at {x[best]:.1f}{unit} "
         f"({n_best} piece{'s' * (n_best != 1)})"
     ]
-    changes = np.flatnonzero((counts[1:] > 1) != (counts[:-1] > 1))
-    for i in changes[:3]:
-        parts.append(f"WF splits between {x[i]:.1f}{unit} and {x[i + 1]:.1f}{unit}")
+    changes = np.flatnonzero(counts[1:] != counts[:-1])
+    for i in changes[:_MAX_TRANSITIONS]:
+        a, b = int(counts[i]), int(counts[i + 1])
+        parts.append(f"{a} → {b} pieces between {x[i]:.1f}{unit} and {x[i + 1]:.1f}{unit}")
+    if len(changes) > _MAX_TRANSITIONS:
+        parts.append(f"{len(changes) - _MAX_TRANSITIONS} more changes")
     return head + "  \n" + " · ".join(parts)
 
 

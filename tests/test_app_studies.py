@@ -7,35 +7,14 @@ and driven through the same methods its buttons and sliders call.
 
 from __future__ import annotations
 
-import socket
 import time
-from collections.abc import Iterator
 
 import numpy as np
 import pytest
-import viser
 
 from ftws import compute
 from ftws import gui_state as gs
 from ftws.app import Session
-
-
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return int(s.getsockname()[1])
-
-
-@pytest.fixture
-def session() -> Iterator[Session]:
-    server = viser.ViserServer(host="127.0.0.1", port=_free_port(), verbose=False)
-    s = Session(server, gs.PRESETS["Fig. 1"])
-    try:
-        assert s.worker.wait_idle(30.0)
-        yield s
-    finally:
-        s.close()
-        server.stop()
 
 
 def _wait(predicate, timeout: float = 60.0) -> None:

@@ -2,7 +2,7 @@
 
 One server and one page serve every test in this module; each test starts from
 the Fig. 1 preset. Pictures are checked on screenshot pixels, not on the DOM.
-Set ``FTWS_UPDATE_DOCS=1`` to also rewrite ``docs/gui.png``.
+Set ``FTWS_UPDATE_DOCS=1`` to also rewrite ``docs/gui.png`` and ``docs/inspector.png``.
 """
 
 from __future__ import annotations
@@ -40,6 +40,7 @@ FLAGS = [
 VIEWPORT = {"width": 1400, "height": 900}
 DOCS_VIEWPORT = {"width": 1800, "height": 1300}
 DOCS_PNG = Path(__file__).resolve().parents[1] / "docs" / "gui.png"
+INSPECTOR_PNG = DOCS_PNG.with_name("inspector.png")
 FIG1_SHARE = "WF = 9.1 % of W0"
 _BASELINE: dict[str, np.ndarray] = {}  # the Fig. 1 picture right after loading
 
@@ -380,6 +381,7 @@ def test_clicking_the_plane_reports_membership(page) -> None:
     _wait_for_text(page, "WF: ✗ out")
     text = page.get_by_text("WF: ✗ out").first.inner_text()
     assert text.count("✗ out") == 5
+    _press(page, "Close inspector")  # the click opened it; later tests want the full canvas
 
 
 def test_presets_save_load_and_export(page, tmp_path: Path) -> None:
@@ -441,3 +443,107 @@ def test_each_tab_has_its_own_design(page) -> None:
         assert FIG1_SHARE in _readout(other)
     finally:
         other.close()
+
+
+# -- design studies (issue 4) and the inspector (issue 5) ----------------------------------
+
+INSIDE_MANIFOLD_RGB, MANIFOLD_TOL = (117, 41, 160), 40  # app_inspector._INSIDE_RGB
+
+
+def _chart_points(page) -> int:
+    """Number of x values of the (only) uPlot chart, from viser's test hook."""
+    return int(
+        page.evaluate(
+            """() => {
+                const reg = (window.__viserTestpoints || {}).uplots || {};
+                const charts = Object.values(reg);
+                return charts.length ? charts[0].chart.data[0].length : -1;
+            }"""
+        )
+    )
+
+
+def _checkbox(page, label: str):
+    return _row(page, label).locator("input[type=checkbox]")
+
+
+def test_wf_area_plot_fills_while_dragging_and_sweeps(page) -> None:
+    _reset(page)
+    start = _chart_points(page)
+    assert start >= 1
+    _drag_range_thumb(page, "A3 artificial", 1, 120.0)
+    page.wait_for_function(
+        "n => Object.values(window.__viserTestpoints.uplots)[0].chart.data[0].length > n",
+        arg=start,
+        timeout=20_000,
+    )
+    _press(page, "Sweep")
+    _wait_for_text(page, "Sweep done", timeout_ms=120_000)
+    assert _chart_points(page) >= 73
+    story = page.get_by_text("Peak so far").first.inner_text()
+    assert "2 → 1 pieces between" in story  # WF splits below about +-98 degrees
+
+
+def test_optimise_button_moves_the_sliders(page) -> None:
+    _reset(page)
+    page.get_by_text("Optimise", exact=True).first.click()  # open the folder
+    for k in (1, 2):
+        _checkbox(page, f"Keep A{k} as it is").check()
+    page.get_by_role("button", name="Optimise", exact=True).click()
+    _wait_for_text(page, "Optimum (", timeout_ms=180_000)
+    text = page.get_by_text("Optimum (").first.inner_text()
+    assert "A1 = [-11.00, 11.00]°" in text and "A2 = [-100.00, 100.00]°" in text
+    page.wait_for_function(
+        "s => !document.body.innerText.includes(s)", arg=FIG1_SHARE, timeout=20_000
+    )
+    assert abs(_thumb_value(page, "A3 artificial", 1) - 150.0) > 5.0  # the optimum is ~+-100
+    assert abs(_thumb_value(page, "A1 artificial", 1) - 11.0) < 1.0
+    for k in (1, 2):
+        _checkbox(page, f"Keep A{k} as it is").uncheck()
+
+
+def _click_colour(page, rgb, tol) -> None:
+    img = _canvas_shot(page)
+    mask = ndimage.binary_erosion(_near(img, rgb, tol), iterations=4)
+    ys, xs = np.nonzero(mask)
+    assert len(xs) > 0
+    k = len(xs) // 2
+    box = page.locator("canvas").first.bounding_box()
+    page.mouse.click(box["x"] + float(xs[k]), box["y"] + float(ys[k]))
+
+
+def test_inspector_shows_manifolds_verdict_and_what_if(page) -> None:
+    _reset(page)
+    _click_colour(page, WF_RGB, WF_TOL)
+    _wait_for_text(page, "✓ WF in")
+    verdict = page.get_by_text("✓ WF in").first.inner_text()
+    assert "✓ W0 in" in verdict and "✓ W3 in" in verdict
+    assert page.locator('[data-joint="3"][data-uncovered="0"]').count() == 1
+    _press(page, "Joint space")
+    _wait_for_picture(page, lambda img: _count(img, INSIDE_MANIFOLD_RGB, MANIFOLD_TOL) > 30)
+    _press(page, "Workspace")
+    page.wait_for_timeout(800)
+    # A point in W0 but not in WF: the verdict names the region that defeats it.
+    _click_colour(page, W0_ONLY_RGB, W0_ONLY_TOL)
+    _wait_for_text(page, "✗ WF out")
+    assert "✓ W0 in" in page.get_by_text("✗ WF out").first.inner_text()
+    # What-if: lock joint 3, then drag its lock angle to the end of A3.
+    page.get_by_text("What-if", exact=True).first.click()
+    _row(page, "Failing joint").locator("input").first.click()
+    page.get_by_role("option", name="Joint 3").click()
+    _wait_for_text(page, "Joint 3 locked at 0.0°")
+    page.wait_for_timeout(2000)  # the animation ends
+    before = _canvas_shot(page)
+    thumb = _row(page, "Lock angle (°)").locator(".mantine-Slider-thumb")
+    thumb.focus()
+    page.keyboard.press("End")
+    _wait_for_text(page, "Joint 3 locked at 150.0°")
+    page.wait_for_timeout(2000)
+    after = _canvas_shot(page)
+    assert _changed_fraction(before, after) > 0.0005  # the arm moved
+    page.get_by_text("Inspector", exact=True).first.click()
+    if os.environ.get("FTWS_UPDATE_DOCS") == "1":
+        _press(page, "Both")
+        page.wait_for_timeout(2500)
+        INSPECTOR_PNG.write_bytes(page.screenshot())
+    _press(page, "Close inspector")

@@ -32,6 +32,7 @@ import numpy as np
 import viser
 
 from . import gui_state as gs
+from .app_inspector import InspectorPanel, cube_frame
 from .app_studies import StudiesPanel
 from .export import figure_bytes
 from .robot import N_JOINTS, REGION_NAMES
@@ -199,6 +200,8 @@ class Session:
 
         #: WF area against the dragged parameter, Sweep and Optimise.
         self.studies = StudiesPanel(self)
+        #: Arm pose, point inspector (joint-space cube) and failure what-if.
+        self.inspector = InspectorPanel(self)
 
     def _guarded(self, handler: Callable[..., None], key: object) -> Callable[[Any], None]:
         """Wrap a per-control handler: ignore programmatic updates, stamp the arrival."""
@@ -370,7 +373,7 @@ class Session:
             layers = tuple(n for n in REGION_NAMES if self.visible[n])
             candidates = self.visible[gs.CANDIDATES_LAYER]
             point = self.point
-        q = np.deg2rad(np.asarray(gs.arm_q_deg(frame.design)))
+        q = self.inspector.arm_q()
         with _EXPORT_LOCK:
             data = figure_bytes(
                 frame.workspace,
@@ -392,11 +395,19 @@ class Session:
         if t < 0:
             return
         hit = origin + t * direction
+        if hit[0] > self._plane_edge():
+            return  # the joint-space cube's side of the scene, not the plane
         with self._lock:
             self.point = (float(hit[0]), float(hit[1]))
             frame = self.frame
             if frame is not None:
                 self._draw_point(frame)
+            self.inspector.set_point(self.point)
+
+    def _plane_edge(self) -> float:
+        """Return the x beyond which a click lands on the joint-space cube, not the plane."""
+        cube = cube_frame(self.design.reach, _FIT_MARGIN)
+        return cube.center[0] - cube.half
 
     def _draw_point(self, frame: gs.Frame) -> None:
         if self.point is None:
@@ -433,7 +444,6 @@ class Session:
                 gs.layer_height(gs.CANDIDATES_LAYER, reach),
                 self.visible[gs.CANDIDATES_LAYER],
             )
-            self._draw_arm(frame.arm, reach)
             self.gui_readout.content = frame.readout
             self._draw_point(frame)
             if abs(self._grid_reach - reach) > 1e-9 and not (
@@ -444,6 +454,7 @@ class Session:
                 self._fit_camera(reach)
             self.frame = frame
             self.studies.on_frame(frame)
+            self.inspector.on_frame(frame)
             self._status_line(frame)
         self.target.flush()
 
@@ -605,6 +616,7 @@ class Session:
     def close(self) -> None:
         """Stop the worker thread and any design-study job."""
         self.studies.close()
+        self.inspector.close()
         self.worker.close()
 
     @property

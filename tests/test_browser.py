@@ -543,7 +543,11 @@ def test_inspector_shows_manifolds_verdict_and_what_if(page) -> None:
     assert _changed_fraction(before, after) > 0.0005  # the arm moved
     page.get_by_text("Inspector", exact=True).first.click()
     if os.environ.get("FTWS_UPDATE_DOCS") == "1":
+        page.set_viewport_size(DOCS_VIEWPORT)
+        page.wait_for_timeout(500)
         _press(page, "Both")
         page.wait_for_timeout(2500)
         INSPECTOR_PNG.write_bytes(page.screenshot())
+        page.set_viewport_size(VIEWPORT)
+        page.wait_for_timeout(500)
     _press(page, "Close inspector")

@@ -8,6 +8,7 @@
 
 from .boundaries import Arc, ParamCurve, Piece, candidates, candidates_w0, candidates_wi
 from .design import OptimizeResult, SweepRow, optimize, sweep, sweep_figure, sweep_values
+from .inspector import WhatIf, what_if
 from .kinematics import forward_kinematics, ik_2r, jacobian, joint_positions, null_vector
 from .membership import in_w0, in_wi, region_contains
 from .regions import BoundaryPiece, Region
@@ -21,6 +22,7 @@ __all__ = [
     "OptimizeResult",
     "SweepRow",
     "Verdict",
+    "WhatIf",
     "JointLimits",
     "NullTrace",
     "ParamCurve",
@@ -49,6 +51,7 @@ __all__ = [
     "sweep_figure",
     "sweep_values",
     "trace_null_vector",
+    "what_if",
 ]
 
 __version__ = "0.1.0"

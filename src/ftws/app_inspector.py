@@ -233,6 +233,7 @@ class InspectorPanel:
         self._nodes: dict[str, Any] = {}
         self._animation = 0  # generation of the running animation
         self._showing_what_if = False  # the arm shows a what-if, not the pose
+        self._closed = False
         self._cube: CubeFrame | None = None
         self._cube_key: object = None
         self._lock = session._lock
@@ -467,7 +468,7 @@ class InspectorPanel:
             except (AssertionError, ValueError):  # the browser has not reported its size yet
                 aspect = 1.0
             fov = float(camera.fov)
-            distance = 0.55 * (right - left) / (math.tan(fov / 2) * min(1.0, aspect))
+            distance = 0.7 * (right - left) / (math.tan(fov / 2) * min(1.0, aspect))
             eye = look + distance * np.array([0.0, -0.8, 0.6])
         camera.up_direction = (0.0, 0.0, 1.0)
         camera.position = tuple(eye)
@@ -600,7 +601,7 @@ class InspectorPanel:
         time.sleep(0.25)  # show the locked pose first
         for q in path:
             with self._lock:
-                if generation != self._animation or self.point is None:
+                if generation != self._animation or self.point is None or self._closed:
                     return
                 self.shown_q = np.asarray(q, dtype=float)
                 self._draw_arm(self.session.design.reach)
@@ -689,5 +690,7 @@ class InspectorPanel:
 
     def close(self) -> None:
         """Stop the worker and any animation (the tab closed)."""
-        self._animation += 1
+        with self._lock:
+            self._closed = True
+            self._animation += 1
         self.worker.close()

@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 
 import ftws
 from ftws.reference import reference_contains
+from ftws.regions import boundary_is_closed, polygons_from_boundary
 from ftws.robot import Robot
 
 PAPER = dict(links=(1.0, 2.0, 1.0), artificial=[(-11, 11), (-100, 100), (-150, 150)])
@@ -45,6 +46,17 @@ def boundary_lines(ws: ftws.Workspace, names: list[str]) -> shapely.Geometry:
     return shapely.MultiLineString(lines) if lines else shapely.MultiLineString()
 
 
+def candidate_lines(ws: ftws.Workspace, names: list[str]) -> shapely.Geometry:
+    lines = [
+        shapely.LineString(p)
+        for n in names
+        if n != "WF"
+        for p in ws.candidate_polylines(n)
+        if len(p) > 1
+    ]
+    return shapely.MultiLineString(lines) if lines else shapely.MultiLineString()
+
+
 def crosscheck(robot: Robot, n: int = REF_GRID, samples: int = REF_SAMPLES) -> dict[str, str]:
     """Compare the exact engine with the brute-force reference; return failures by region."""
     ws = ftws.compute_robot(robot)
@@ -58,6 +70,12 @@ def crosscheck(robot: Robot, n: int = REF_GRID, samples: int = REF_SAMPLES) -> d
     problems: dict[str, str] = {}
     for name in ftws.REGION_NAMES:
         lines = boundary_lines(ws, region_parts(robot, name))
+        if ws.area(name) == 0.0:
+            # An empty region can still hold curves (W3 of L = [2, 1, 1] with 180
+            # degrees in A3 is the circle of radius 2): the sampled lock angles
+            # miss the one that thins it to a curve, so the reference sees a band
+            # around it. Excuse the band around every candidate curve instead.
+            lines = candidate_lines(ws, region_parts(robot, name))
         dist = (
             shapely.distance(shapely.points(pts), lines)
             if not lines.is_empty
@@ -72,7 +90,7 @@ def crosscheck(robot: Robot, n: int = REF_GRID, samples: int = REF_SAMPLES) -> d
         n_geom = int(np.sum((geom != exact) & (dist > 2 * ws.max_error + 1e-9)))
         # Counting grid points estimates the area to within (perimeter x cell);
         # sampling misjudges at most a band of width `band` along the boundary.
-        own = boundary_lines(ws, [name])
+        own = boundary_lines(ws, [name]) if ws.area(name) > 0.0 else lines
         perimeter = own.length
         area_ref = float(ref[name].sum()) * cell * cell
         area_tol = perimeter * (cell + band) + 4 * cell * cell
@@ -92,6 +110,22 @@ def crosscheck(robot: Robot, n: int = REF_GRID, samples: int = REF_SAMPLES) -> d
                 f"area {ws.area(name):.9g} vs polygon {ws.geometry(name).area:.9g} "
                 f"(tol {geom_tol:.3g})"
             )
+        region = ws.regions[name]
+        if region.exact_area:
+            # Green's theorem needs closed loops, and its area must match a polygon
+            # 100 times finer to within that polygon's own chord error: this catches
+            # a piece counted twice or missing, which the coarse check can let by.
+            if not boundary_is_closed(region.boundary, 1e-6 * robot.reach):
+                msgs.append("the oriented boundary pieces do not close")
+            fine = region.max_error / 100.0
+            poly, length = polygons_from_boundary(
+                region.boundary, lambda xy, n=name: ws.contains(n, xy), robot.reach, fine
+            )
+            if abs(poly.area - ws.area(name)) > length * fine + 1e-12:
+                msgs.append(
+                    f"area {ws.area(name):.9g} vs a 100x finer polygon {poly.area:.9g} "
+                    f"(tol {length * fine:.3g})"
+                )
         if msgs:
             problems[name] = "; ".join(msgs)
     return problems
@@ -100,10 +134,13 @@ def crosscheck(robot: Robot, n: int = REF_GRID, samples: int = REF_SAMPLES) -> d
 def _interval(
     draw: st.DrawFn, min_width: float = 0.0, max_width: float = 360.0
 ) -> tuple[float, float]:
-    kind = draw(st.sampled_from(["any", "any", "any", "full", "tiny", "cross180"]))
+    kind = draw(st.sampled_from(["any", "any", "any", "full", "tiny", "cross180", "sym"]))
     if kind == "full" and max_width >= 360.0:
         lo = draw(st.floats(-180, 180, allow_nan=False))
         return (lo, lo + 360.0)
+    if kind == "sym":  # symmetric about 0, as physical limits usually are
+        width = draw(st.floats(max(min_width, 1.0), max_width, allow_nan=False))
+        return (-width / 2, width / 2)
     if kind == "tiny":
         width = draw(st.floats(max(min_width, 0.2), max(min_width, 0.2) + 3.0, allow_nan=False))
     else:

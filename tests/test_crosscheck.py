@@ -42,6 +42,7 @@ def test_paper_cases_agree_with_reference(case: str) -> None:
         [None, (-170, 170), None],
         [(-60, 60), None, None],
         [(-30, 30), (-120, 120), (-160, 160)],
+        [(-170, 170)] * 3,  # a corner trace retraces an arc; a crossing at a curve's end
     ],
 )
 def test_paper_robot_with_physical_limits_agrees(physical: list) -> None:

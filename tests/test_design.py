@@ -135,6 +135,19 @@ def test_asymmetric_without_physical_limits_centres_joint_1() -> None:
     assert (r.area, r.components) == _wf(EQUAL, r.artificial)
 
 
+def test_asymmetric_search_starts_from_the_symmetric_optimum() -> None:
+    # The asymmetric space holds every symmetric design; its search first runs the
+    # symmetric one (maxiter // 2 generations, polished) and keeps its best, so it
+    # can never end below that run.
+    fixed = {1: (-18.0, 18.0)}
+    options = dict(popsize=3, polish_evals=20, fixed=fixed)
+    sym = optimize(EQUAL, symmetric=True, maxiter=1, **options)
+    asym = optimize(EQUAL, symmetric=False, maxiter=2, **options)
+    assert asym.area >= sym.area
+    assert asym.evaluations > sym.evaluations
+    assert (asym.area, asym.components) == _wf(EQUAL, asym.artificial)
+
+
 def test_artificial_limits_stay_inside_physical_limits() -> None:
     # With physical limits one evaluation takes 0.2-1 s (against 0.03 s without):
     # a handful of evaluations is enough to check the limits are respected.

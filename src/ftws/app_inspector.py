@@ -234,6 +234,8 @@ class InspectorPanel:
         self._animation = 0  # generation of the running animation
         self._showing_what_if = False  # the arm shows a what-if, not the pose
         self._closed = False
+        #: The camera preset last chosen with the View buttons.
+        self.camera_view = "Workspace"
         self._cube: CubeFrame | None = None
         self._cube_key: object = None
         self._lock = session._lock
@@ -441,13 +443,15 @@ class InspectorPanel:
                 self._nodes.pop(key).remove()
             self._cube_key = None
             self._cube = None
-            self.set_view("Workspace")
+            if self.camera_view != "Workspace":  # else leave the user's zoom alone
+                self.set_view("Workspace")
             self.set_pose(self.pose_deg)
 
     def set_view(self, name: str) -> None:
         """Point the camera at the plane, the joint-space cube, or both."""
         if name not in _VIEWS:
             raise ValueError(f"view must be one of {', '.join(_VIEWS)}, got {name!r}")
+        self.camera_view = name
         camera = getattr(self.session.target, "camera", None)
         reach = self.session.design.reach
         if name == "Workspace":

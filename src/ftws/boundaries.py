@@ -422,7 +422,47 @@ def candidates_wi(robot: Robot, locked: int) -> list[Curve]:
         for vk in ranges[k - 1].ends():
             out.append(_two_fixed(links, j, vj, k, vk, ranges, f"{tag}:q{j}=b,q{k}=b"))
     out += _branch_corner_traces(links, locked, ranges, tag)
-    return [c for c in out if c is not None]
+    return _without_arc_copies([c for c in out if c is not None], float(sum(links)))
+
+
+#: Points of a non-circular candidate checked against the arcs by :func:`_without_arc_copies`.
+_COPY_SAMPLES = 33
+
+
+def _without_arc_copies(curves: list[Curve], scale: float) -> list[Curve]:
+    """Drop each non-circular curve that lies wholly on one of the arcs.
+
+    A corner trace can retrace another candidate: with symmetric limits the
+    mirror image of one box corner's arc is the arc of the opposite corner.
+    Both would then be classified as boundary and counted twice by Green's
+    theorem, so the copy goes and the arc (exact, and grouped with the arcs
+    it coincides with) stays.
+    """
+    arcs = [c for c in curves if isinstance(c, Arc)]
+    if not arcs:
+        return curves
+    cen = np.array([a.center for a in arcs])
+    rad = np.array([a.radius for a in arcs])
+    phi0 = np.array([a.phi0 for a in arcs])
+    span = np.array([a.span for a in arcs])
+    tol = MERGE_TOL * scale
+    out: list[Curve] = []
+    for c in curves:
+        if isinstance(c, Arc):
+            out.append(c)
+            continue
+        pts = c.point(np.linspace(c.t0, c.t1, _COPY_SAMPLES))
+        if not np.all(np.isfinite(pts)):
+            out.append(c)
+            continue
+        rel = pts[:, None, :] - cen[None]
+        on_circle = np.abs(np.hypot(rel[..., 0], rel[..., 1]) - rad[None]) <= tol
+        ang = np.arctan2(rel[..., 1], rel[..., 0])
+        slack = tol / np.maximum(rad, tol)
+        on_arc = interval_offset(ang + slack[None], phi0[None]) <= span[None] + 2 * slack[None]
+        if not np.any(np.all(on_circle & on_arc, axis=0)):
+            out.append(c)
+    return out
 
 
 def candidates(robot: Robot, region: str) -> list[Curve]:
@@ -928,6 +968,10 @@ def _illinois(
     return np.where(np.abs(glo) < np.abs(ghi), lo, hi)
 
 
+#: Extra samples in a coarse interval that ends on a circle (see :func:`_param_arc_params`).
+_ZERO_END_SAMPLES = 16
+
+
 def _param_arc_params(
     a: ParamCurve, arcs: Sequence[Arc], scale: float
 ) -> list[list[tuple[float, float]]]:
@@ -960,6 +1004,20 @@ def _param_arc_params(
     if len(ki):
         found_t.append(_illinois(g, ai, ts[ki], ts[ki + 1], vals[ki, ai], vals[ki + 1, ai]))
         found_i.append(ai)
+    # A sample on the circle (often the curve's end, where it meets the arc) hides
+    # a crossing between it and its neighbour: sample such intervals finer.
+    zero = np.abs(vals) <= tol
+    ki, ai = np.nonzero(zero[:-1] ^ zero[1:])
+    if len(ki):
+        frac = np.linspace(0.0, 1.0, _ZERO_END_SAMPLES + 2)
+        tt = ts[ki, None] + frac[None] * (ts[ki + 1] - ts[ki])[:, None]
+        gv = g(tt.ravel(), np.repeat(ai, len(frac))).reshape(tt.shape)
+        gv[:, 0], gv[:, -1] = vals[ki, ai], vals[ki + 1, ai]
+        live = np.abs(gv) > tol
+        r, c = np.nonzero(live[:, :-1] & live[:, 1:] & (np.sign(gv[:, :-1]) != np.sign(gv[:, 1:])))
+        if len(r):
+            found_t.append(_illinois(g, ai[r], tt[r, c], tt[r, c + 1], gv[r, c], gv[r, c + 1]))
+            found_i.append(ai[r])
     absv = np.abs(vals)
     if len(ts) > 2:
         mid_ok = (

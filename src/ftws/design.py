@@ -307,6 +307,19 @@ class _JointSpace:
             return [(self.lo, self.hi), (self.lo, self.hi)]
         return []
 
+    def params(self, pair: Pair) -> list[float]:
+        """The parameters giving ``pair`` (the inverse of :meth:`limits`)."""
+        lo, hi = pair
+        if self.mode == "fixed":
+            return []
+        if self.mode == "half":
+            return [(hi - lo) / 2.0]
+        if self.mode == "span":
+            return [hi - lo]
+        if self.mode == "start":
+            return [lo, hi - lo]
+        return [lo, hi]
+
     def limits(self, p: Sequence[float] | npt.NDArray[np.float64]) -> Pair:
         if self.mode == "fixed":
             assert self.fixed is not None
@@ -338,6 +351,20 @@ class _Space:
         for js in self.joints:
             out.extend(js.bounds())
         return out
+
+    def params(self, links: Sequence[float], art: Sequence[Pair]) -> npt.NDArray[np.float64]:
+        """Parameters of a design, clipped into :meth:`bounds` (the inverse of :meth:`design`)."""
+        x: list[float] = []
+        if self.total is not None:
+            (_, _), (lo2, hi2), (lo3, hi3) = self.link_bounds
+            t = self.total
+            l1, l2 = float(links[0]), float(links[1])
+            low, high = max(lo2, t - l1 - hi3), min(hi2, t - l1 - lo3)
+            x += [l1, (l2 - low) / (high - low) if high > low else 0.0]
+        for js, pair in zip(self.joints, art):
+            x += js.params(pair)
+        box = np.array(self.bounds(), dtype=float).reshape(-1, 2)
+        return np.clip(np.array(x, dtype=float), box[:, 0], box[:, 1])
 
     def design(
         self, x: Sequence[float] | npt.NDArray[np.float64]
@@ -684,7 +711,11 @@ def optimize(
         Search limits ``(-a_i, a_i)`` with ``a_i`` in ``[0, 180]`` (or the
         largest half-width inside ``physical``); otherwise any ``(lo, hi)``.
         Without physical limits on joint 1, an asymmetric A1 is searched
-        centred on 0: turning A1 only turns WF about the base.
+        centred on 0: turning A1 only turns WF about the base. Unless
+        ``bounds`` are given (or no symmetric design fits the physical limits),
+        an asymmetric search first runs a symmetric one for ``maxiter // 2``
+        generations, polishes its best design and puts it in the initial
+        population.
     connected : bool
         Only accept designs whose WF is in one piece (or empty).
     fixed : dict joint -> (lo, hi), optional
@@ -762,8 +793,36 @@ def optimize(
     box = space.bounds()
     n = len(box)
     de_budget = 0 if n == 0 else (int(maxiter) + 1) * int(popsize) * n
+    # An asymmetric search starts from the best symmetric design: the asymmetric
+    # space holds every symmetric one, but is too large for the same budget to
+    # find the symmetric optimum by itself (L = [1, 1, 1]: 3.548 against 3.562).
+    pre_space = None
+    if not symmetric and n > 0 and bounds is None:
+        try:
+            pre_space = _build_space(
+                link_tuple,  # type: ignore[arg-type]
+                phys,
+                True,
+                fixed,
+                bool(optimize_links),
+                total_length,
+                None,
+            )
+        except ValueError:  # a physical range without 0: no symmetric designs
+            pre_space = None
+    pre_iter = max(1, int(maxiter) // 2)
+    pre_budget = (
+        0
+        if pre_space is None
+        else (pre_iter + 1) * int(popsize) * len(pre_space.bounds()) + int(polish_evals)
+    )
     evaluator = _Evaluator(
-        space, phys, fails, bool(connected), progress, de_budget + (polish_evals if n else 1)
+        space,
+        phys,
+        fails,
+        bool(connected),
+        progress,
+        pre_budget + de_budget + (polish_evals if n else 1),
     )
 
     try:
@@ -772,6 +831,24 @@ def optimize(
         else:
             from scipy.optimize import differential_evolution
 
+            x0 = None
+            if pre_space is not None and len(pre_space.bounds()) > 0:
+                evaluator.space = pre_space
+                pre = differential_evolution(
+                    evaluator.objective,
+                    pre_space.bounds(),
+                    maxiter=pre_iter,
+                    popsize=int(popsize),
+                    tol=0.0,
+                    polish=False,
+                    init="latinhypercube",
+                    **_de_seed_kwargs(int(seed)),  # type: ignore[arg-type]
+                )
+                if polish_evals > 0:
+                    _polish(evaluator.objective, pre.x, pre_space.bounds(), int(polish_evals))
+                evaluator.space = space
+                if evaluator.best is not None:
+                    x0 = space.params(evaluator.best[1], evaluator.best[2])
             de = differential_evolution(
                 evaluator.objective,
                 box,
@@ -780,6 +857,7 @@ def optimize(
                 tol=0.0,
                 polish=False,
                 init="latinhypercube",
+                x0=x0,
                 **_de_seed_kwargs(int(seed)),  # type: ignore[arg-type]
             )
             if polish_evals > 0:

@@ -29,6 +29,13 @@ __all__ = ["BoundaryPiece", "Region", "build_region", "restrict_curve"]
 Array = npt.NDArray[np.float64]
 Membership = Callable[[Array], npt.NDArray[np.bool_]]
 
+#: Points per piece at which :func:`split_where_tests_change` repeats the two-sided test.
+_CHECK_SAMPLES = 9
+#: Largest gap (relative to the reach) between a boundary piece's end and the next start.
+_CLOSED_TOL = 1e-6
+#: Bisection steps locating a change of the two-sided test along a piece.
+_BISECT_STEPS = 40
+
 
 @dataclass(frozen=True, eq=False)
 class BoundaryPiece:
@@ -114,6 +121,43 @@ def _distance_to_curves(points: Array, curves: Sequence[Curve], scale: float) ->
     return out
 
 
+def _side_tests(
+    curves_of: Sequence[Curve],
+    t: Array,
+    curves: Sequence[Curve],
+    membership: Membership,
+    scale: float,
+) -> tuple[npt.NDArray[np.bool_], npt.NDArray[np.bool_], Array]:
+    """Membership just left and right of ``curves_of[k]`` at parameter ``t[k]``.
+
+    The offset is a fraction of the distance to the nearest other curve,
+    clipped to ``[EPS_MIN, EPS_MAX] * scale``. Returns ``(in_left, in_right,
+    tangent_norm)``.
+    """
+    n = len(t)
+    mid = np.empty((n, 2))
+    tan = np.empty((n, 2))
+    is_arc = np.array([isinstance(c, Arc) for c in curves_of], dtype=bool)
+    if is_arc.any():
+        arcs = [c for c in curves_of if isinstance(c, Arc)]
+        cen = np.array([a.center for a in arcs])
+        rad = np.array([a.radius for a in arcs])[:, None]
+        e = np.stack([np.cos(t[is_arc]), np.sin(t[is_arc])], axis=-1)
+        mid[is_arc] = cen + rad * e
+        tan[is_arc] = rad * np.stack([-e[:, 1], e[:, 0]], axis=-1)
+    for k in np.flatnonzero(~is_arc):
+        mid[k] = curves_of[k].point(np.array(t[k]))
+        tan[k] = curves_of[k].tangent(np.array(t[k]))
+    norm = np.hypot(tan[:, 0], tan[:, 1])
+    normal = np.stack([-tan[:, 1], tan[:, 0]], axis=-1) / np.where(norm > 0, norm, 1.0)[:, None]
+    dist = _distance_to_curves(mid, curves, scale)
+    dist[dist < 1e-11 * scale] = np.inf  # the piece's own curve, or one lying on top of it
+    nearest = dist.min(axis=1) if dist.shape[1] else np.full(n, np.inf)
+    eps = np.clip(EPS_FRACTION * nearest, EPS_MIN * scale, EPS_MAX * scale)
+    inside = membership(np.concatenate([mid + eps[:, None] * normal, mid - eps[:, None] * normal]))
+    return inside[:n], inside[n:], norm
+
+
 def classify_pieces(
     pieces: Sequence[Piece],
     curves: Sequence[Curve],
@@ -124,34 +168,64 @@ def classify_pieces(
     if not pieces:
         return []
     t = np.array([p.midpoint_param() for p in pieces])
-    mid = np.empty((len(pieces), 2))
-    tan = np.empty((len(pieces), 2))
-    is_arc = np.array([isinstance(p.curve, Arc) for p in pieces])
-    if is_arc.any():
-        arcs = [p.curve for p in pieces if isinstance(p.curve, Arc)]
-        cen = np.array([a.center for a in arcs])
-        rad = np.array([a.radius for a in arcs])[:, None]
-        e = np.stack([np.cos(t[is_arc]), np.sin(t[is_arc])], axis=-1)
-        mid[is_arc] = cen + rad * e
-        tan[is_arc] = rad * np.stack([-e[:, 1], e[:, 0]], axis=-1)
-    for k in np.flatnonzero(~is_arc):
-        mid[k] = pieces[k].curve.point(np.array(t[k]))
-        tan[k] = pieces[k].curve.tangent(np.array(t[k]))
-    norm = np.hypot(tan[:, 0], tan[:, 1])
-    normal = np.stack([-tan[:, 1], tan[:, 0]], axis=-1) / np.where(norm > 0, norm, 1.0)[:, None]
-    dist = _distance_to_curves(mid, curves, scale)
-    dist[dist < 1e-11 * scale] = np.inf  # the piece's own curve, or one lying on top of it
-    nearest = dist.min(axis=1) if dist.shape[1] else np.full(len(pieces), np.inf)
-    eps = np.clip(EPS_FRACTION * nearest, EPS_MIN * scale, EPS_MAX * scale)
-    left = mid + eps[:, None] * normal
-    right = mid - eps[:, None] * normal
-    inside = membership(np.concatenate([left, right]))
-    in_left, in_right = inside[: len(pieces)], inside[len(pieces) :]
+    in_left, in_right, norm = _side_tests([p.curve for p in pieces], t, curves, membership, scale)
     return [
         BoundaryPiece(p, 1 if in_left[k] else -1)
         for k, p in enumerate(pieces)
         if in_left[k] != in_right[k] and norm[k] > 0
     ]
+
+
+def split_where_tests_change(
+    pieces: Sequence[Piece],
+    curves: Sequence[Curve],
+    membership: Membership,
+    scale: float,
+    samples: int = _CHECK_SAMPLES,
+) -> list[Piece]:
+    """Split pieces whose two-sided test changes along them, where it changes.
+
+    A piece should be simple: one verdict along its whole length. Where two
+    nearly tangent curves meet, the splitter can miss the meeting point; the
+    piece then changes from boundary to not-boundary part way. Each piece is
+    tested at ``samples`` interior points; where consecutive verdicts differ,
+    the change is located by bisection on the parameter (to
+    ``2**-_BISECT_STEPS`` of the gap) and the piece is cut there.
+    """
+    if not pieces:
+        return []
+    frac = (np.arange(samples) + 0.5) / samples
+    ta = np.array([p.ta for p in pieces])
+    tb = np.array([p.tb for p in pieces])
+    t = (ta[:, None] + frac[None] * (tb - ta)[:, None]).ravel()
+    owner = [p.curve for p in pieces for _ in range(samples)]
+    left, right, _ = _side_tests(owner, t, curves, membership, scale)
+    code = (left.astype(np.int8) * 2 + right.astype(np.int8)).reshape(len(pieces), samples)
+    changes = np.argwhere(code[:, 1:] != code[:, :-1])
+    if len(changes) == 0:
+        return list(pieces)
+    k_idx, s_idx = changes[:, 0], changes[:, 1]
+    lo = ta[k_idx] + frac[s_idx] * (tb - ta)[k_idx]
+    hi = ta[k_idx] + frac[s_idx + 1] * (tb - ta)[k_idx]
+    code_lo = code[k_idx, s_idx]
+    change_curves = [pieces[k].curve for k in k_idx]
+    for _ in range(_BISECT_STEPS):
+        m = 0.5 * (lo + hi)
+        left, right, _ = _side_tests(change_curves, m, curves, membership, scale)
+        same = (left.astype(np.int8) * 2 + right.astype(np.int8)) == code_lo
+        lo = np.where(same, m, lo)
+        hi = np.where(same, hi, m)
+    cuts: dict[int, list[float]] = {}
+    for k, c in zip(k_idx.tolist(), (0.5 * (lo + hi)).tolist()):
+        cuts.setdefault(k, []).append(c)
+    out: list[Piece] = []
+    for k, p in enumerate(pieces):
+        if k not in cuts:
+            out.append(p)
+            continue
+        ends = [p.ta, *sorted(cuts[k]), p.tb]
+        out.extend(replace(p, ta=a, tb=b) for a, b in zip(ends[:-1], ends[1:]) if b > a)
+    return out
 
 
 def _snap_ends(lines: list[Array], tol: float) -> None:
@@ -226,14 +300,25 @@ def build_region(
     """
     pieces = split_into_pieces(curves, scale)
     boundary = classify_pieces(pieces, curves, membership, scale)
-    area = float(sum(bp.orientation * bp.piece.green() for bp in boundary))
-    area = max(area, 0.0) if area > -1e-12 * scale * scale else area
+    area = _green_area(boundary, scale)
     error = max_error
     exact = True
+    checked = False
     for _ in range(_REFINE_STEPS):
         geometry, perimeter = polygons_from_boundary(boundary, membership, scale, error)
-        if abs(geometry.area - area) <= perimeter * error + 1e-12 * scale * scale:
+        agrees = abs(geometry.area - area) <= perimeter * error + 1e-12 * scale * scale
+        if agrees and boundary_is_closed(boundary, _CLOSED_TOL * scale):
             break
+        if not checked:
+            # First suspect a meeting point the splitter missed: cut the pieces
+            # where their two-sided test changes, and classify again.
+            checked = True
+            finer = split_where_tests_change(pieces, curves, membership, scale)
+            if len(finer) != len(pieces):
+                pieces = finer
+                boundary = classify_pieces(pieces, curves, membership, scale)
+                area = _green_area(boundary, scale)
+                continue
         error /= 10.0
     else:
         # The pieces' two-sided tests disagree with the faces they enclose (a
@@ -259,6 +344,31 @@ def build_region(
 
 
 _REFINE_STEPS = 5
+
+
+def boundary_is_closed(boundary: Sequence[BoundaryPiece], tol: float) -> bool:
+    """Whether the oriented pieces form closed loops: every end meets a start within ``tol``.
+
+    Green's theorem gives the area only over closed loops; a piece missing
+    from the boundary (a meeting point the splitter missed, a misjudged piece)
+    leaves an end with no start, which the polygon check alone can miss when
+    the piece is short.
+    """
+    if not boundary:
+        return True
+    ends = np.array(
+        [bp.piece.curve.point(np.array([bp.piece.ta, bp.piece.tb])) for bp in boundary]
+    )
+    forward = np.array([bp.orientation > 0 for bp in boundary])
+    starts = np.where(forward[:, None], ends[:, 0], ends[:, 1])
+    stops = np.where(forward[:, None], ends[:, 1], ends[:, 0])
+    dist, _ = cKDTree(starts).query(stops)
+    return bool(np.all(dist <= tol))
+
+
+def _green_area(boundary: Sequence[BoundaryPiece], scale: float) -> float:
+    area = float(sum(bp.orientation * bp.piece.green() for bp in boundary))
+    return max(area, 0.0) if area > -1e-12 * scale * scale else area
 
 
 def _polyline_length(points: Array) -> float:

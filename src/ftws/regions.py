@@ -356,9 +356,7 @@ def boundary_is_closed(boundary: Sequence[BoundaryPiece], tol: float) -> bool:
     """
     if not boundary:
         return True
-    ends = np.array(
-        [bp.piece.curve.point(np.array([bp.piece.ta, bp.piece.tb])) for bp in boundary]
-    )
+    ends = np.array([bp.piece.curve.point(np.array([bp.piece.ta, bp.piece.tb])) for bp in boundary])
     forward = np.array([bp.orientation > 0 for bp in boundary])
     starts = np.where(forward[:, None], ends[:, 0], ends[:, 1])
     stops = np.where(forward[:, None], ends[:, 1], ends[:, 0])

@@ -151,7 +151,10 @@ def _side_tests(
     norm = np.hypot(tan[:, 0], tan[:, 1])
     normal = np.stack([-tan[:, 1], tan[:, 0]], axis=-1) / np.where(norm > 0, norm, 1.0)[:, None]
     dist = _distance_to_curves(mid, curves, scale)
-    dist[dist < 1e-11 * scale] = np.inf  # the piece's own curve, or one lying on top of it
+    # The piece's own curve, and any lying on top of it: closer than the smallest
+    # offset allows to stay on this side of (EPS_MIN / EPS_FRACTION), the two are
+    # one boundary (nearly coincident circles from limits 1e-7 degrees apart).
+    dist[dist < EPS_MIN * scale / EPS_FRACTION] = np.inf
     nearest = dist.min(axis=1) if dist.shape[1] else np.full(n, np.inf)
     eps = np.clip(EPS_FRACTION * nearest, EPS_MIN * scale, EPS_MAX * scale)
     inside = membership(np.concatenate([mid + eps[:, None] * normal, mid - eps[:, None] * normal]))

@@ -121,7 +121,8 @@ def crosscheck(robot: Robot, n: int = REF_GRID, samples: int = REF_SAMPLES) -> d
             poly, length = polygons_from_boundary(
                 region.boundary, lambda xy, n=name: ws.contains(n, xy), robot.reach, fine
             )
-            if abs(poly.area - ws.area(name)) > length * fine + 1e-12:
+            # (plus 1e-8 reach^2: a sliver thinner than the fine chords may vanish)
+            if abs(poly.area - ws.area(name)) > length * fine + 1e-8 * robot.reach**2:
                 msgs.append(
                     f"area {ws.area(name):.9g} vs a 100x finer polygon {poly.area:.9g} "
                     f"(tol {length * fine:.3g})"

@@ -31,6 +31,8 @@ Membership = Callable[[Array], npt.NDArray[np.bool_]]
 
 #: Points per piece at which :func:`split_where_tests_change` repeats the two-sided test.
 _CHECK_SAMPLES = 9
+#: Boundary pieces whose ends and middles all lie this close (relative) trace one path.
+_DUPLICATE_TOL = 1e-8
 #: Largest gap (relative to the reach) between a boundary piece's end and the next start.
 _CLOSED_TOL = 1e-6
 #: Bisection steps locating a change of the two-sided test along a piece.
@@ -172,11 +174,42 @@ def classify_pieces(
         return []
     t = np.array([p.midpoint_param() for p in pieces])
     in_left, in_right, norm = _side_tests([p.curve for p in pieces], t, curves, membership, scale)
-    return [
+    kept = [
         BoundaryPiece(p, 1 if in_left[k] else -1)
         for k, p in enumerate(pieces)
         if in_left[k] != in_right[k] and norm[k] > 0
     ]
+    return _without_duplicates(kept, _DUPLICATE_TOL * scale)
+
+
+def _without_duplicates(boundary: list[BoundaryPiece], tol: float) -> list[BoundaryPiece]:
+    """Keep one of boundary pieces that trace the same path; drop pairs traced both ways.
+
+    Two curves that nearly coincide over a stretch (circles touching at a
+    tangency, a trace that retraces an arc) give two pieces there, each
+    passing the two-sided test because the offset crosses both. Counted
+    twice, they would add their strip twice to Green's area; traced in
+    opposite directions they bound nothing.
+    """
+    if len(boundary) < 2:
+        return boundary
+    path = []
+    for bp in boundary:
+        p = bp.piece
+        pts = p.curve.point(np.array([p.ta, 0.5 * (p.ta + p.tb), p.tb]))
+        path.append(pts if bp.orientation > 0 else pts[::-1])
+    fwd = np.array(path).reshape(len(boundary), 6)
+    back = np.array([q[::-1] for q in path]).reshape(len(boundary), 6)
+    drop: set[int] = set()
+    for i, j in sorted(cKDTree(fwd).query_pairs(tol)):
+        if i not in drop:
+            drop.add(j)
+    tree = cKDTree(back)
+    for i, near in enumerate(tree.query_ball_point(fwd, tol)):
+        for j in near:
+            if j != i and i not in drop and j not in drop:
+                drop.update((i, j))
+    return [bp for k, bp in enumerate(boundary) if k not in drop]
 
 
 def split_where_tests_change(

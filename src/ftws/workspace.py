@@ -259,11 +259,18 @@ def compute_robot(robot: Robot, *, resolution: float | None = None) -> Workspace
         return region_contains(robot, "WF", pts)
 
     def build_wf() -> Region:
-        curves = [
-            restrict_curve(bp.curve, bp.piece.ta, bp.piece.tb)
-            for part in parts
-            for bp in regions[part].boundary
-        ]
+        # WF's boundary lies on its parts' boundaries. A part whose area came from
+        # the arrangement-wide fallback has piece verdicts that cannot be trusted:
+        # give WF all of that part's candidate curves instead.
+        curves: list[Curve] = []
+        for part in parts:
+            region = regions[part]
+            if region.exact_area:
+                curves += [
+                    restrict_curve(bp.curve, bp.piece.ta, bp.piece.tb) for bp in region.boundary
+                ]
+            else:
+                curves += list(region.candidates)
         return build_region("WF", curves, member_wf, scale, max_error)
 
     regions["WF"] = _cached(_region_key(robot, "WF", max_error), build_wf)

@@ -123,6 +123,20 @@ def test_failure_set_change_moves_the_what_if_joint(session) -> None:
     session._submit(design, "", time.perf_counter())
     assert session.worker.wait_idle(30.0)
     assert panel.joint == 2
+    assert tuple(panel.gui_joint.options) == ("Joint 2", "Joint 3")
+    with pytest.raises(ValueError, match="joint must be in the failure set"):
+        panel.set_lock(0.0, joint=1)
+    # No joint may fail: nothing to lock, the what-if controls are disabled.
+    for j in (2, 3):
+        design = gs.with_failure(design, j, False)
+    session._submit(design, "", time.perf_counter())
+    assert session.worker.wait_idle(30.0)
+    assert panel.joint is None and panel.gui_joint.disabled and panel.gui_lock.disabled
+    view = _inspect(session, INSIDE_WF)
+    assert view.what_if is None and "No joint" in panel.gui_what_if.content
+    session._submit(gs.with_failure(design, 3, True), "", time.perf_counter())
+    assert session.worker.wait_idle(30.0)
+    assert panel.joint == 3 and not panel.gui_joint.disabled
 
 
 def test_close_inspector_removes_the_cube(session) -> None:

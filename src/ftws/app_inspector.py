@@ -206,8 +206,16 @@ def build_inspection(
     )
 
 
-def _limits_deg(lim: JointLimits) -> tuple[float, float]:
-    return (math.degrees(lim.lower), math.degrees(lim.upper))
+#: The what-if dropdown's entry when the failure set is empty.
+_NO_JOINT = "(no joint in F)"
+
+
+def _joint_label(joint: int | None) -> str:
+    return _NO_JOINT if joint is None else f"Joint {joint}"
+
+
+def _joint_options(failures: tuple[int, ...]) -> tuple[str, ...]:
+    return tuple(_joint_label(j) for j in failures) or (_NO_JOINT,)
 
 
 class InspectorPanel:
@@ -291,12 +299,12 @@ class InspectorPanel:
             self.gui_close = gui.add_button("Close inspector")
             self.gui_close.on_click(lambda event: self.close_inspector())
         with self.gui_panel.add_tab("What-if"):
-            joints = tuple(f"Joint {j}" for j in range(1, N_JOINTS + 1))
             self.gui_joint = gui.add_dropdown(
                 "Failing joint",
-                joints,
-                initial_value=f"Joint {self.joint or 1}",
-                hint="The joint that locks",
+                _joint_options(self.session.design.failures),
+                initial_value=_joint_label(self.joint),
+                hint="The joint that locks: one of the failure set F",
+                disabled=self.joint is None,
             )
             self.gui_joint.on_update(self._on_joint)
             lo, hi = self._lock_range()
@@ -396,7 +404,7 @@ class InspectorPanel:
             handle.position = self._tool_position()
 
     def _on_joint(self, event: Any) -> None:
-        if event.client is None:
+        if event.client is None or str(event.target.value) == _NO_JOINT:
             return
         joint = int(str(event.target.value).split()[-1])
         with self._lock:
@@ -416,8 +424,13 @@ class InspectorPanel:
         """Set the what-if's failing joint (optional) and lock angle (degrees)."""
         with self._lock:
             if joint is not None and joint != self.joint:
+                if joint not in self.session.design.failures:
+                    raise ValueError(
+                        f"joint must be in the failure set {self.session.design.failures}, "
+                        f"got {joint!r}"
+                    )
                 self.joint = joint
-                self.gui_joint.value = f"Joint {joint}"
+                self.gui_joint.value = _joint_label(joint)
                 lo, hi = self._lock_range()
                 self.gui_lock.min, self.gui_lock.max = lo, hi
             lo, hi = self._lock_range()
@@ -493,10 +506,14 @@ class InspectorPanel:
             self.shown_q = q
             for k, slider in enumerate(self.gui_pose):
                 slider.value = pose[k]
-        if self.joint is not None and self.joint not in design.failures:
+        if self.joint not in design.failures:
             self.joint = design.failures[0] if design.failures else None
+        options = _joint_options(design.failures)
+        if tuple(self.gui_joint.options) != options:
+            self.gui_joint.options = options
+        self.gui_joint.value = _joint_label(self.joint)
+        self.gui_joint.disabled = self.gui_lock.disabled = self.joint is None
         if self.joint is not None:
-            self.gui_joint.value = f"Joint {self.joint}"
             lo, hi = self._lock_range()
             self.gui_lock.min, self.gui_lock.max = lo, hi
             self.lock_deg = min(max(self.lock_deg, lo), hi)

@@ -31,6 +31,8 @@ Membership = Callable[[Array], npt.NDArray[np.bool_]]
 
 #: Points per piece at which :func:`split_where_tests_change` repeats the two-sided test.
 _CHECK_SAMPLES = 9
+#: Up to this many pieces, close pairs are found from the full distance matrix.
+_DENSE_PAIRS = 200
 #: Boundary pieces whose ends and middles all lie this close (relative) trace one path.
 _DUPLICATE_TOL = 1e-8
 #: Largest gap (relative to the reach) between a boundary piece's end and the next start.
@@ -182,6 +184,26 @@ def classify_pieces(
     return _without_duplicates(kept, _DUPLICATE_TOL * scale)
 
 
+def _oriented_points(boundary: Sequence[BoundaryPiece]) -> Array:
+    """Start, middle and end of each piece in its oriented direction, shape (N, 3, 2)."""
+    ta = np.array([bp.piece.ta for bp in boundary])
+    tb = np.array([bp.piece.tb for bp in boundary])
+    t = np.stack([ta, 0.5 * (ta + tb), tb], axis=1)
+    out = np.empty((len(boundary), 3, 2))
+    is_arc = np.array([isinstance(bp.piece.curve, Arc) for bp in boundary], dtype=bool)
+    if is_arc.any():
+        arcs = [bp.piece.curve for bp in boundary if isinstance(bp.piece.curve, Arc)]
+        cen = np.array([a.center for a in arcs])[:, None, :]
+        rad = np.array([a.radius for a in arcs])[:, None, None]
+        ang = t[is_arc]
+        out[is_arc] = cen + rad * np.stack([np.cos(ang), np.sin(ang)], axis=-1)
+    for k in np.flatnonzero(~is_arc):
+        out[k] = boundary[k].piece.curve.point(t[k])
+    backward = np.array([bp.orientation < 0 for bp in boundary], dtype=bool)
+    out[backward] = out[backward, ::-1]
+    return out
+
+
 def _without_duplicates(boundary: list[BoundaryPiece], tol: float) -> list[BoundaryPiece]:
     """Keep one of boundary pieces that trace the same path; drop pairs traced both ways.
 
@@ -193,23 +215,31 @@ def _without_duplicates(boundary: list[BoundaryPiece], tol: float) -> list[Bound
     """
     if len(boundary) < 2:
         return boundary
-    path = []
-    for bp in boundary:
-        p = bp.piece
-        pts = p.curve.point(np.array([p.ta, 0.5 * (p.ta + p.tb), p.tb]))
-        path.append(pts if bp.orientation > 0 else pts[::-1])
-    fwd = np.array(path).reshape(len(boundary), 6)
-    back = np.array([q[::-1] for q in path]).reshape(len(boundary), 6)
+    path = _oriented_points(boundary)
+    fwd = path.reshape(len(boundary), 6)
+    back = path[:, ::-1].reshape(len(boundary), 6)
+    same = _close_pairs(fwd, fwd, tol)
+    reverse = _close_pairs(fwd, back, tol)
+    if not same and not reverse:
+        return boundary
     drop: set[int] = set()
-    for i, j in sorted(cKDTree(fwd).query_pairs(tol)):
-        if i not in drop:
+    for i, j in same:
+        if i < j and i not in drop:
             drop.add(j)
-    tree = cKDTree(back)
-    for i, near in enumerate(tree.query_ball_point(fwd, tol)):
-        for j in near:
-            if j != i and i not in drop and j not in drop:
-                drop.update((i, j))
+    for i, j in reverse:
+        if i != j and i not in drop and j not in drop:
+            drop.update((i, j))
     return [bp for k, bp in enumerate(boundary) if k not in drop]
+
+
+def _close_pairs(a: Array, b: Array, tol: float) -> list[tuple[int, int]]:
+    """Index pairs ``(i, j)``, ``i != j``, with ``|a[i] - b[j]| <= tol`` (rows are points)."""
+    if len(a) <= _DENSE_PAIRS:
+        d = np.sqrt(((a[:, None, :] - b[None, :, :]) ** 2).sum(axis=-1))
+        np.fill_diagonal(d, np.inf)
+        return [(int(i), int(j)) for i, j in np.argwhere(d <= tol)]
+    near = cKDTree(b).query_ball_point(a, tol)
+    return [(i, int(j)) for i, js in enumerate(near) for j in js if j != i]
 
 
 def split_where_tests_change(
@@ -392,10 +422,11 @@ def boundary_is_closed(boundary: Sequence[BoundaryPiece], tol: float) -> bool:
     """
     if not boundary:
         return True
-    ends = np.array([bp.piece.curve.point(np.array([bp.piece.ta, bp.piece.tb])) for bp in boundary])
-    forward = np.array([bp.orientation > 0 for bp in boundary])
-    starts = np.where(forward[:, None], ends[:, 0], ends[:, 1])
-    stops = np.where(forward[:, None], ends[:, 1], ends[:, 0])
+    path = _oriented_points(boundary)
+    starts, stops = path[:, 0], path[:, 2]
+    if len(boundary) <= _DENSE_PAIRS:
+        gaps = np.sqrt(((stops[:, None, :] - starts[None, :, :]) ** 2).sum(axis=-1))
+        return bool(np.all(gaps.min(axis=1) <= tol))
     dist, _ = cKDTree(starts).query(stops)
     return bool(np.all(dist <= tol))
 

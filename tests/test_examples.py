@@ -104,3 +104,14 @@ def test_example_runs_as_script(tmp_path: Path) -> None:
     assert result.returncode == 0, result.stderr
     assert "WF: area" in result.stdout
     assert (tmp_path / "paper_fig1.png").exists()
+
+
+def test_why_not_example_explains_both_points(capsys: pytest.CaptureFixture[str]) -> None:
+    out = _load("05_why_not_failure_tolerant").main()
+    inside, outside = out["inside WF"], out["in W0, outside WF"]
+    assert all(inside["members"].values()) and not inside["defeats"]
+    assert outside["members"]["W0"] and not outside["members"]["WF"]
+    assert outside["defeats"]  # at least one W_i is defeated by a lock angle ...
+    for case in outside["defeats"].values():  # ... after which the point is out of reach
+        assert not case["reached"] and case["gap"] > 0
+    assert "what if: Joint" in capsys.readouterr().out

@@ -241,6 +241,17 @@ def _wait_for_stable(page, ok, timeout: float = 20.0) -> np.ndarray:
         page.wait_for_timeout(150)
 
 
+def _click_colour(page, rgb, tol) -> None:
+    """Click the middle pixel (in reading order) of the canvas area drawn in ``rgb``."""
+    img = _canvas_shot(page)
+    mask = ndimage.binary_erosion(_near(img, rgb, tol), iterations=4)
+    ys, xs = np.nonzero(mask)
+    assert len(xs) > 0
+    k = len(xs) // 2
+    box = page.locator("canvas").first.bounding_box()
+    page.mouse.click(box["x"] + float(xs[k]), box["y"] + float(ys[k]))
+
+
 def _changed_fraction(a: np.ndarray, b: np.ndarray) -> float:
     return float((np.abs(a - b).max(axis=-1) > 24).mean())
 
@@ -368,13 +379,9 @@ def test_physical_limits_checkbox_reveals_range_and_clamps(page) -> None:
 
 
 def test_clicking_the_plane_reports_membership(page) -> None:
-    img = _reset(page)
-    wf = ndimage.binary_erosion(_near(img, WF_RGB, WF_TOL), iterations=4)
-    ys, xs = np.nonzero(wf)
-    assert len(xs) > 0
-    k = len(xs) // 2
+    _reset(page)
     box = page.locator("canvas").first.bounding_box()
-    page.mouse.click(box["x"] + float(xs[k]), box["y"] + float(ys[k]))
+    _click_colour(page, WF_RGB, WF_TOL)
     _wait_for_text(page, "WF: ✓ in")
     assert "W0: ✓ in" in page.get_by_text("WF: ✓ in").first.inner_text()
     page.mouse.click(box["x"] + box["width"] - 30, box["y"] + 30)  # far outside the reach
@@ -500,16 +507,6 @@ def test_optimise_button_moves_the_sliders(page) -> None:
     assert abs(_thumb_value(page, "A1 artificial", 1) - 11.0) < 1.0
     for k in (1, 2):
         _checkbox(page, f"Keep A{k} as it is").uncheck()
-
-
-def _click_colour(page, rgb, tol) -> None:
-    img = _canvas_shot(page)
-    mask = ndimage.binary_erosion(_near(img, rgb, tol), iterations=4)
-    ys, xs = np.nonzero(mask)
-    assert len(xs) > 0
-    k = len(xs) // 2
-    box = page.locator("canvas").first.bounding_box()
-    page.mouse.click(box["x"] + float(xs[k]), box["y"] + float(ys[k]))
 
 
 def test_inspector_shows_manifolds_verdict_and_what_if(page) -> None:

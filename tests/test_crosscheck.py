@@ -13,7 +13,7 @@ from __future__ import annotations
 import pytest
 from hypothesis import HealthCheck, given, settings
 
-from ftws.robot import Robot
+from ftws.robot import JointLimits, Robot
 
 from ._helpers import PAPER, crosscheck, random_robots
 
@@ -60,3 +60,55 @@ def test_random_robots_agree_with_reference(robot: Robot) -> None:
 @given(robot=random_robots(physical=True))
 def test_random_robots_with_physical_limits_agree(robot: Robot) -> None:
     assert crosscheck(robot) == {}, robot.to_degrees()
+
+
+# Robots on which the random cases (and a 900-robot fuzz outside the suite) once
+# found the engine wrong; each is checked with the same crosscheck.
+REGRESSIONS = {
+    # limits 1e-7 degrees from symmetric: nearly coincident circles, W3 area was 0
+    "near-coincident circles": Robot.from_degrees(
+        [1.0, 0.5, 0.5], [[-0.5, 0.5], [-0.5, 0.5], [-8.499999841, 8.500000159]], None, []
+    ),
+    # near-tangent circles gave two pieces on one path, counted twice (W0 5e-5 off)
+    "near-tangent circles": Robot.from_degrees(
+        [2.0, 2.0, 0.25],
+        [
+            [118.252317873, 149.1261589365],
+            [-0.573051097, 0.5730487982],
+            [51.7456623562, 193.4365228897],
+        ],
+        [[118.252317873, 241.747682127], None, [23.6134423623, 208.9005864645]],
+        [1],
+    ),
+    # W0 fell back to the arrangement: WF, built from W0's boundary, was empty
+    "WF of a fallback part": Robot.from_degrees(
+        [1.1935024253996813, 1.4132226807879555, 1.9268194452722687],
+        [
+            [86.3816230876, 87.5028042679],
+            [-157.5619857556, 157.5619857556],
+            [-81.2484344599, 81.2484346984],
+        ],
+        None,
+        [],
+    ),
+    # a corner trace retracing part of an arc (overlapping lock ranges): W3 5e-3 off
+    "partial arc copy": Robot(
+        links=(1.0, 1.738811654540574, 1.0),
+        artificial=(
+            JointLimits(1.0019543374980302, 1.424157513472751),
+            JointLimits(-1.213860865972315, -0.22867376013405558),
+            JointLimits(-0.1405026395225871, 0.03527094236093074),
+        ),
+        physical=(
+            JointLimits(-2.536589429973577, 2.536589429973577),
+            JointLimits(-2.053908883296864, 2.053908883296864),
+            JointLimits(-0.18452489399596503, 0.18522302569676274),
+        ),
+        failures=(2, 3),
+    ),
+}
+
+
+@pytest.mark.parametrize("case", sorted(REGRESSIONS))
+def test_regression_robots_agree(case: str) -> None:
+    assert crosscheck(REGRESSIONS[case]) == {}

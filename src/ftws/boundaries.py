@@ -426,17 +426,21 @@ def candidates_wi(robot: Robot, locked: int) -> list[Curve]:
 
 
 #: Points of a non-circular candidate checked against the arcs by :func:`_without_arc_copies`.
-_COPY_SAMPLES = 33
+_COPY_SAMPLES = 257
+#: Bisection steps locating the end of a stretch copied from an arc.
+_COPY_BISECT_STEPS = 48
 
 
 def _without_arc_copies(curves: list[Curve], scale: float) -> list[Curve]:
-    """Drop each non-circular curve that lies wholly on one of the arcs.
+    """Cut out of each non-circular curve the stretches that lie on one of the arcs.
 
     A corner trace can retrace another candidate: with symmetric limits the
-    mirror image of one box corner's arc is the arc of the opposite corner.
-    Both would then be classified as boundary and counted twice by Green's
-    theorem, so the copy goes and the arc (exact, and grouped with the arcs
-    it coincides with) stays.
+    mirror image of one box corner's arc is the arc of the opposite corner,
+    over the mirrored lock range, so the two coincide where the ranges overlap
+    (wholly when the range is symmetric). Both would then be classified as
+    boundary there and counted twice by Green's theorem, so the copy goes and
+    the arc (exact, and grouped with the arcs it coincides with) stays. The
+    ends of each copied stretch are located by bisection on the parameter.
     """
     arcs = [c for c in curves if isinstance(c, Arc)]
     if not arcs:
@@ -446,22 +450,57 @@ def _without_arc_copies(curves: list[Curve], scale: float) -> list[Curve]:
     phi0 = np.array([a.phi0 for a in arcs])
     span = np.array([a.span for a in arcs])
     tol = MERGE_TOL * scale
+    slack = tol / np.maximum(rad, tol)
+
+    def on_an_arc(pts: Array) -> npt.NDArray[np.bool_]:
+        rel = pts[:, None, :] - cen[None]
+        with np.errstate(invalid="ignore"):
+            on_circle = np.abs(np.hypot(rel[..., 0], rel[..., 1]) - rad[None]) <= tol
+        ang = np.arctan2(rel[..., 1], rel[..., 0])
+        on_arc = interval_offset(ang + slack[None], phi0[None]) <= span[None] + 2 * slack[None]
+        return np.any(on_circle & on_arc, axis=1)
+
     out: list[Curve] = []
     for c in curves:
         if isinstance(c, Arc):
             out.append(c)
             continue
-        pts = c.point(np.linspace(c.t0, c.t1, _COPY_SAMPLES))
-        if not np.all(np.isfinite(pts)):
+        ts = np.linspace(c.t0, c.t1, _COPY_SAMPLES)
+        pts = c.point(ts)
+        on = on_an_arc(pts) & np.all(np.isfinite(pts), axis=1)
+        # A stretch is copied where two neighbouring samples lie on an arc (one
+        # alone is a crossing or a touch, not a copy).
+        run = on & (np.roll(on, 1) | np.roll(on, -1))
+        run[0] = on[0] and on[1]
+        run[-1] = on[-1] and on[-2]
+        if not run.any():
             out.append(c)
             continue
-        rel = pts[:, None, :] - cen[None]
-        on_circle = np.abs(np.hypot(rel[..., 0], rel[..., 1]) - rad[None]) <= tol
-        ang = np.arctan2(rel[..., 1], rel[..., 0])
-        slack = tol / np.maximum(rad, tol)
-        on_arc = interval_offset(ang + slack[None], phi0[None]) <= span[None] + 2 * slack[None]
-        if not np.any(np.all(on_circle & on_arc, axis=0)):
-            out.append(c)
+        if run.all():
+            continue
+
+        def edge(t_on: float, t_off: float, curve: ParamCurve = c) -> float:
+            for _ in range(_COPY_BISECT_STEPS):
+                mid = 0.5 * (t_on + t_off)
+                if on_an_arc(curve.point(np.array([mid]))).item():
+                    t_on = mid
+                else:
+                    t_off = mid
+            return t_off
+
+        k = 0
+        n = len(ts)
+        while k < n:
+            if run[k]:
+                k += 1
+                continue
+            start = k
+            while k < n and not run[k]:
+                k += 1
+            lo = ts[start] if start == 0 else edge(ts[start - 1], ts[start])
+            hi = ts[k - 1] if k == n else edge(ts[k], ts[k - 1])
+            if hi > lo:
+                out.append(ParamCurve(func=c.func, links=c.links, t0=lo, t1=hi, family=c.family))
     return out
 
 

@@ -106,6 +106,17 @@ REGRESSIONS = {
         ),
         failures=(2, 3),
     ),
+    # twin circles 2e-9 apart were grouped by the splitter, not by the side test: W3 was 0
+    "twin circles": Robot(
+        links=(1.8751015941724476, 0.3877798781968158, 1.4035794948469604),
+        artificial=(
+            JointLimits(-0.00866050477090212, 0.009009570621300986),
+            JointLimits(-0.267130866746338, -0.23753085512029234),
+            JointLimits(-1.9035407830257702, 1.9035407871869594),
+        ),
+        physical=(None, None, None),
+        failures=(1, 2, 3),
+    ),
 }
 
 

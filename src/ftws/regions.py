@@ -21,7 +21,7 @@ import shapely
 from scipy.spatial import cKDTree
 
 from ._angles import interval_offset
-from ._constants import EPS_FRACTION, EPS_MAX, EPS_MIN, SNAP_TOL
+from ._constants import EPS_FRACTION, EPS_MAX, EPS_MIN, SNAP_TOL, TANGENT_TOL
 from .boundaries import Arc, Curve, ParamCurve, Piece, split_into_pieces
 
 __all__ = ["BoundaryPiece", "Region", "build_region", "restrict_curve"]
@@ -31,6 +31,8 @@ Membership = Callable[[Array], npt.NDArray[np.bool_]]
 
 #: Points per piece at which :func:`split_where_tests_change` repeats the two-sided test.
 _CHECK_SAMPLES = 9
+#: Polygon refinements (each 10 times finer) before the arrangement-wide fallback.
+_REFINE_STEPS = 5
 #: Up to this many pieces, close pairs are found from the full distance matrix.
 _DENSE_PAIRS = 200
 #: Boundary pieces whose ends and middles all lie this close (relative) trace one path.
@@ -131,12 +133,12 @@ def _side_tests(
     curves: Sequence[Curve],
     membership: Membership,
     scale: float,
-) -> tuple[npt.NDArray[np.bool_], npt.NDArray[np.bool_], Array]:
+) -> tuple[npt.NDArray[np.bool_], npt.NDArray[np.bool_], Array, Array]:
     """Membership just left and right of ``curves_of[k]`` at parameter ``t[k]``.
 
     The offset is a fraction of the distance to the nearest other curve,
     clipped to ``[EPS_MIN, EPS_MAX] * scale``. Returns ``(in_left, in_right,
-    tangent_norm)``.
+    tangent_norm, nearest)``, ``nearest`` the distance to the nearest other curve.
     """
     n = len(t)
     mid = np.empty((n, 2))
@@ -159,10 +161,25 @@ def _side_tests(
     # offset allows to stay on this side of (EPS_MIN / EPS_FRACTION), the two are
     # one boundary (nearly coincident circles from limits 1e-7 degrees apart).
     dist[dist < EPS_MIN * scale / EPS_FRACTION] = np.inf
+    # Circles the splitter groups as one (centres and radii within TANGENT_TOL)
+    # are one boundary too, however far apart their rounding puts them.
+    col = [k for k, c in enumerate(curves) if isinstance(c, Arc)]
+    if col and is_arc.any():
+        tol = TANGENT_TOL * scale
+        own = np.flatnonzero(is_arc)
+        oc = np.array([curves_of[k].center for k in own])  # type: ignore[union-attr]
+        orad = np.array([curves_of[k].radius for k in own])  # type: ignore[union-attr]
+        cc = np.array([curves[k].center for k in col])  # type: ignore[union-attr]
+        crad = np.array([curves[k].radius for k in col])  # type: ignore[union-attr]
+        d = np.hypot(oc[:, None, 0] - cc[None, :, 0], oc[:, None, 1] - cc[None, :, 1])
+        same = (d <= tol) & (np.abs(orad[:, None] - crad[None, :]) <= tol)
+        sub = dist[np.ix_(own, col)]
+        sub[same] = np.inf
+        dist[np.ix_(own, col)] = sub
     nearest = dist.min(axis=1) if dist.shape[1] else np.full(n, np.inf)
     eps = np.clip(EPS_FRACTION * nearest, EPS_MIN * scale, EPS_MAX * scale)
     inside = membership(np.concatenate([mid + eps[:, None] * normal, mid - eps[:, None] * normal]))
-    return inside[:n], inside[n:], norm
+    return inside[:n], inside[n:], norm, nearest
 
 
 def classify_pieces(
@@ -175,7 +192,9 @@ def classify_pieces(
     if not pieces:
         return []
     t = np.array([p.midpoint_param() for p in pieces])
-    in_left, in_right, norm = _side_tests([p.curve for p in pieces], t, curves, membership, scale)
+    in_left, in_right, norm, _ = _side_tests(
+        [p.curve for p in pieces], t, curves, membership, scale
+    )
     kept = [
         BoundaryPiece(p, 1 if in_left[k] else -1)
         for k, p in enumerate(pieces)
@@ -265,7 +284,7 @@ def split_where_tests_change(
     tb = np.array([p.tb for p in pieces])
     t = (ta[:, None] + frac[None] * (tb - ta)[:, None]).ravel()
     owner = [p.curve for p in pieces for _ in range(samples)]
-    left, right, _ = _side_tests(owner, t, curves, membership, scale)
+    left, right, _, _ = _side_tests(owner, t, curves, membership, scale)
     code = (left.astype(np.int8) * 2 + right.astype(np.int8)).reshape(len(pieces), samples)
     changes = np.argwhere(code[:, 1:] != code[:, :-1])
     if len(changes) == 0:
@@ -277,7 +296,7 @@ def split_where_tests_change(
     change_curves = [pieces[k].curve for k in k_idx]
     for _ in range(_BISECT_STEPS):
         m = 0.5 * (lo + hi)
-        left, right, _ = _side_tests(change_curves, m, curves, membership, scale)
+        left, right, _, _ = _side_tests(change_curves, m, curves, membership, scale)
         same = (left.astype(np.int8) * 2 + right.astype(np.int8)) == code_lo
         lo = np.where(same, m, lo)
         hi = np.where(same, hi, m)
@@ -407,9 +426,6 @@ def build_region(
         max_error=error,
         exact_area=exact,
     )
-
-
-_REFINE_STEPS = 5
 
 
 def boundary_is_closed(boundary: Sequence[BoundaryPiece], tol: float) -> bool:

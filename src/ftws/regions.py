@@ -133,12 +133,12 @@ def _side_tests(
     curves: Sequence[Curve],
     membership: Membership,
     scale: float,
-) -> tuple[npt.NDArray[np.bool_], npt.NDArray[np.bool_], Array, Array]:
+) -> tuple[npt.NDArray[np.bool_], npt.NDArray[np.bool_], Array]:
     """Membership just left and right of ``curves_of[k]`` at parameter ``t[k]``.
 
     The offset is a fraction of the distance to the nearest other curve,
     clipped to ``[EPS_MIN, EPS_MAX] * scale``. Returns ``(in_left, in_right,
-    tangent_norm, nearest)``, ``nearest`` the distance to the nearest other curve.
+    tangent_norm)``.
     """
     n = len(t)
     mid = np.empty((n, 2))
@@ -179,7 +179,7 @@ def _side_tests(
     nearest = dist.min(axis=1) if dist.shape[1] else np.full(n, np.inf)
     eps = np.clip(EPS_FRACTION * nearest, EPS_MIN * scale, EPS_MAX * scale)
     inside = membership(np.concatenate([mid + eps[:, None] * normal, mid - eps[:, None] * normal]))
-    return inside[:n], inside[n:], norm, nearest
+    return inside[:n], inside[n:], norm
 
 
 def classify_pieces(
@@ -192,9 +192,7 @@ def classify_pieces(
     if not pieces:
         return []
     t = np.array([p.midpoint_param() for p in pieces])
-    in_left, in_right, norm, _ = _side_tests(
-        [p.curve for p in pieces], t, curves, membership, scale
-    )
+    in_left, in_right, norm = _side_tests([p.curve for p in pieces], t, curves, membership, scale)
     kept = [
         BoundaryPiece(p, 1 if in_left[k] else -1)
         for k, p in enumerate(pieces)
@@ -284,7 +282,7 @@ def split_where_tests_change(
     tb = np.array([p.tb for p in pieces])
     t = (ta[:, None] + frac[None] * (tb - ta)[:, None]).ravel()
     owner = [p.curve for p in pieces for _ in range(samples)]
-    left, right, _, _ = _side_tests(owner, t, curves, membership, scale)
+    left, right, _ = _side_tests(owner, t, curves, membership, scale)
     code = (left.astype(np.int8) * 2 + right.astype(np.int8)).reshape(len(pieces), samples)
     changes = np.argwhere(code[:, 1:] != code[:, :-1])
     if len(changes) == 0:
@@ -296,7 +294,7 @@ def split_where_tests_change(
     change_curves = [pieces[k].curve for k in k_idx]
     for _ in range(_BISECT_STEPS):
         m = 0.5 * (lo + hi)
-        left, right, _, _ = _side_tests(change_curves, m, curves, membership, scale)
+        left, right, _ = _side_tests(change_curves, m, curves, membership, scale)
         same = (left.astype(np.int8) * 2 + right.astype(np.int8)) == code_lo
         lo = np.where(same, m, lo)
         hi = np.where(same, hi, m)

@@ -135,13 +135,12 @@ class StudiesPanel:
 
     def _show(self, design: Design, area: float, pieces: int) -> None:
         x, areas, counts = self.curve.arrays()
+        layout = st.uplot_layout(self.curve.vary, int(counts.max()) if len(counts) else 0)
         if self._shown_generation != self.curve.generation:
-            layout = st.uplot_layout(self.curve.vary)
             self.gui_plot.series = layout["series"]
             self.gui_plot.axes = layout["axes"]
             self._shown_generation = self.curve.generation
-        most = int(counts.max()) if len(counts) else 0
-        scales = st.uplot_layout(self.curve.vary, most)["scales"]
+        scales = layout["scales"]
         if scales != self._scales:
             self.gui_plot.scales = scales
             self._scales = scales

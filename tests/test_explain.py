@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import ftws
-from ftws._angles import in_interval
+from ftws.angles import in_interval
 from ftws.reference import reference_contains
 from ftws.robot import Robot
 

@@ -11,7 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import ftws
-from ftws._angles import in_interval, wrap_angle
+from ftws.angles import in_interval, wrap_angle
 from ftws.inspector import (
     WhatIf,
     box_segments,

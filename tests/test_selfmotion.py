@@ -10,7 +10,7 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from ftws._angles import in_interval, wrap_angle
+from ftws.angles import in_interval, wrap_angle
 from ftws.kinematics import forward_kinematics, ik_2r
 from ftws.membership import locked_feasible
 from ftws.robot import JointLimits

@@ -32,7 +32,7 @@ import numpy.typing as npt
 
 from . import gui_state as gs
 from . import inspector as ins
-from ._angles import wrap_angle
+from .angles import wrap_angle
 from .kinematics import forward_kinematics, joint_positions
 from .robot import N_JOINTS, JointLimits
 from .selfmotion import SelfMotionManifold, preimage

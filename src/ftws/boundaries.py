@@ -23,8 +23,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import numpy.typing as npt
 
-from ._angles import in_interval, interval_offset
 from ._constants import ANGLE_TOL, DEGENERATE_TOL, MERGE_TOL, TANGENT_TOL, TWO_PI
+from .angles import in_interval, interval_offset
 from .kinematics import forward_kinematics
 from .robot import JointLimits, Robot
 

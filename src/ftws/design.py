@@ -28,6 +28,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 import numpy.typing as npt
 
+from .palette import WF_COLOR
 from .robot import N_JOINTS, REGION_NAMES, JointLimits, Robot
 from .workspace import Workspace, compute
 
@@ -1072,7 +1073,7 @@ def sweep_figure(rows: Sequence[SweepRow], vary: str, *, title: str | None = Non
     fig = Figure(figsize=(7.0, 4.0))
     ax = fig.add_subplot()
     x = [r.value for r in rows]
-    ax.plot(x, [r.area("WF") for r in rows], "o-", color="#D55E00", ms=3, label="WF area")
+    ax.plot(x, [r.area("WF") for r in rows], "o-", color=WF_COLOR, ms=3, label="WF area")
     ax.set_xlabel(_vary_label(vary))
     ax.set_ylabel("WF area")
     ax.grid(True, alpha=0.3)

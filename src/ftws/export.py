@@ -23,6 +23,7 @@ import shapely
 from shapely.geometry.polygon import orient
 
 from .kinematics import joint_positions
+from .palette import CANDIDATE_COLOR, REGION_COLORS, REGION_LABELS
 from .robot import N_JOINTS, REGION_NAMES, JointLimits, Robot
 from .workspace import Workspace
 
@@ -46,36 +47,36 @@ __all__ = [
 #: WF gets a strong fill and a dark edge so that it stands out over W0-W3.
 REGION_STYLE: dict[str, dict[str, str | float]] = {
     "W0": {
-        "color": "#0072B2",
-        "label": "W0 (pre-failure)",
-        "edge_color": "#0072B2",
+        "color": REGION_COLORS["W0"],
+        "label": REGION_LABELS["W0"],
+        "edge_color": REGION_COLORS["W0"],
         "fill_alpha": 0.10,
         "linewidth": 1.4,
     },
     "W1": {
-        "color": "#E69F00",
-        "label": "W1 (joint 1 fails)",
-        "edge_color": "#E69F00",
+        "color": REGION_COLORS["W1"],
+        "label": REGION_LABELS["W1"],
+        "edge_color": REGION_COLORS["W1"],
         "fill_alpha": 0.10,
         "linewidth": 1.2,
     },
     "W2": {
-        "color": "#009E73",
-        "label": "W2 (joint 2 fails)",
-        "edge_color": "#009E73",
+        "color": REGION_COLORS["W2"],
+        "label": REGION_LABELS["W2"],
+        "edge_color": REGION_COLORS["W2"],
         "fill_alpha": 0.10,
         "linewidth": 1.2,
     },
     "W3": {
-        "color": "#CC79A7",
-        "label": "W3 (joint 3 fails)",
-        "edge_color": "#CC79A7",
+        "color": REGION_COLORS["W3"],
+        "label": REGION_LABELS["W3"],
+        "edge_color": REGION_COLORS["W3"],
         "fill_alpha": 0.12,
         "linewidth": 1.2,
     },
     "WF": {
-        "color": "#D55E00",
-        "label": "WF (failure-tolerant)",
+        "color": REGION_COLORS["WF"],
+        "label": REGION_LABELS["WF"],
         "edge_color": "#1A1A1A",
         "fill_alpha": 0.70,
         "linewidth": 1.6,
@@ -88,7 +89,7 @@ FIGURE_FORMATS = ("png", "svg")
 _DPI = 200
 _FIGSIZE = (9.0, 6.0)  # inches; the legend sits to the right of the square axes
 _MARGIN = 0.08  # fraction of the reach added around the workspace
-_CANDIDATE_COLOR = "#555555"
+_CANDIDATE_COLOR = CANDIDATE_COLOR
 _ARM_COLOR = "#222222"
 _MARKER_COLOR = "#000000"
 # Drawing order: translucent fills, their edges, the WF fill and edge, the arm, the marker.

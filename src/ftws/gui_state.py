@@ -40,6 +40,7 @@ except ImportError:
     _earcut = None
 
 from .kinematics import joint_positions
+from .palette import CANDIDATE_COLOR
 from .regions import Region
 from .robot import N_JOINTS, REGION_NAMES
 from .workspace import Workspace, compute
@@ -106,7 +107,7 @@ LAYER_NAMES = (*REGION_NAMES, CANDIDATES_LAYER)
 DESIGN_FORMAT = "ftws-design"
 DESIGN_VERSION = 1
 #: Colour of the candidate arcs (the export draws its legend entry in this grey).
-_CANDIDATE_COLOR = "#555555"
+_CANDIDATE_COLOR = CANDIDATE_COLOR
 #: Browser fills are the export's ``fill_alpha`` times this (capped at 1).
 _FILL_BOOST = 1.5
 #: Boundary thickness in screen pixels: regions, WF, candidate arcs.

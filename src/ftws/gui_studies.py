@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from . import palette
 from .design import DEFAULT_MAXITER, OptimizeResult, optimize
 from .gui_state import ANGLE_RANGE_DEG, LINK_RANGE, Design
 from .robot import N_JOINTS
@@ -73,7 +74,7 @@ _PROGRESS_INTERVAL_S = 0.1
 #: Seconds a cancelled optimiser gets to hand back its best design before it is killed.
 _CANCEL_GRACE_S = 10.0
 
-WF_COLOR = "#D55E00"
+WF_COLOR = palette.WF_COLOR
 PIECES_COLOR = "#444444"
 
 

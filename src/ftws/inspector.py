@@ -31,10 +31,10 @@ import numpy as np
 import numpy.typing as npt
 from scipy.optimize import minimize
 
-from ._angles import in_interval, interval_offset, wrap_angle
 from ._constants import TWO_PI
+from .angles import in_interval, interval_offset, wrap_angle
 from .kinematics import forward_kinematics, jacobian
-from .membership import _locked_configurations
+from .membership import locked_configurations
 from .robot import N_JOINTS, REGION_NAMES, JointLimits, Robot
 from .selfmotion import SelfMotionManifold, _check_float, _check_links, _check_vector, preimage
 from .workspace import Verdict
@@ -206,7 +206,7 @@ def _project_crossing(
     reaches no configuration (the caller then keeps the linear estimate).
     """
     full = [JointLimits.full()] * N_JOINTS
-    good, q = _locked_configurations(links, x[None], joint + 1, np.array([[value]]), full)
+    good, q = locked_configurations(links, x[None], joint + 1, np.array([[value]]), full)
     best = guess.copy()
     best[joint] = value
     best_dist = math.inf
@@ -892,7 +892,7 @@ def what_if(
     locked_q = q0.copy()
     locked_q[j - 1] = theta
     ranges = robot.ranges_locked(j)
-    good, q = _locked_configurations(links, x[None], j, np.array([[theta]]), ranges)
+    good, q = locked_configurations(links, x[None], j, np.array([[theta]]), ranges)
     cands = q[0, 0][good[0, 0]]
     free = [k + 1 for k in range(N_JOINTS) if k != j - 1]
     head = f"Joint {j} locked at {math.degrees(float(wrap_angle(theta))):.1f}°"
@@ -981,7 +981,7 @@ def clamp_pose(q: npt.ArrayLike, limits: Sequence[LimitEntry]) -> Array:
 
     Angles inside their interval are returned unchanged; an angle outside is
     replaced by the value of the nearer end (``lower`` or ``upper`` as given,
-    the lower end on a tie), which :func:`ftws._angles.in_interval` accepts
+    the lower end on a tie), which :func:`ftws.angles.in_interval` accepts
     exactly.
 
     Parameters

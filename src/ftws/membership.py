@@ -26,12 +26,14 @@ from collections.abc import Sequence
 import numpy as np
 import numpy.typing as npt
 
-from ._angles import in_interval, interval_offset
 from ._constants import GOLDEN
+from .angles import in_interval, interval_offset
 from .kinematics import ik_2r
-from .robot import REGION_NAMES, JointLimits, Robot
+from .names import check_region_name
+from .robot import JointLimits, Robot
 
 __all__ = [
+    "locked_configurations",
     "locked_feasible",
     "in_w0",
     "in_wi",
@@ -43,23 +45,6 @@ __all__ = [
 Array = npt.NDArray[np.float64]
 BoolArray = npt.NDArray[np.bool_]
 Ranges = Sequence[JointLimits]
-
-
-def check_region_name(name: str) -> str:
-    """Return ``name`` if it is a region name, else raise ``ValueError`` listing the valid ones.
-
-    Examples
-    --------
-    >>> check_region_name("WF")
-    'WF'
-    >>> check_region_name("W4")
-    Traceback (most recent call last):
-    ...
-    ValueError: region name must be one of W0, W1, W2, W3, WF, got 'W4'
-    """
-    if name not in REGION_NAMES:
-        raise ValueError(f"region name must be one of {', '.join(REGION_NAMES)}, got {name!r}")
-    return name
 
 
 def locked_feasible(
@@ -88,11 +73,11 @@ def locked_feasible(
     >>> locked_feasible([1, 1, 1], np.array([[3.0, 0.0]]), 1, np.array([[0.0, 0.5]]), free)
     array([[ True, False]])
     """
-    good, _ = _locked_configurations(links, points, locked, theta, ranges)
+    good, _ = locked_configurations(links, points, locked, theta, ranges)
     return np.any(good, axis=-1)
 
 
-def _locked_configurations(
+def locked_configurations(
     links: Sequence[float], points: Array, locked: int, theta: Array, ranges: Ranges
 ) -> tuple[BoolArray, Array]:
     """Both elbow solutions with ``q_locked = theta``: which lie in the ranges, and their ``q``.
@@ -277,7 +262,7 @@ def lock_angle_report(
     lo, hi, valid, ok = _subintervals(robot.links, pts, held, interval, ranges)
     lo, hi, ok = lo[0][valid[0]], hi[0][valid[0]], ok[0][valid[0]]
     sample = interval.lower + lo + GOLDEN * (hi - lo)
-    good, q = _locked_configurations(robot.links, pts, held, sample[None], ranges)
+    good, q = locked_configurations(robot.links, pts, held, sample[None], ranges)
     spans: list[tuple[float, float, bool]] = []
     configs: list[Array] = []
     for k in range(len(lo)):

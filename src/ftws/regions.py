@@ -20,8 +20,8 @@ import numpy.typing as npt
 import shapely
 from scipy.spatial import cKDTree
 
-from ._angles import interval_offset
 from ._constants import EPS_FRACTION, EPS_MAX, EPS_MIN, SNAP_TOL, TANGENT_TOL
+from .angles import interval_offset
 from .boundaries import Arc, Curve, ParamCurve, Piece, split_into_pieces
 
 __all__ = ["BoundaryPiece", "Region", "build_region", "restrict_curve"]

@@ -12,12 +12,10 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from ._constants import TWO_PI
+from .names import N_JOINTS, REGION_NAMES
 
 __all__ = ["JointLimits", "Robot", "N_JOINTS", "REGION_NAMES"]
 
-N_JOINTS = 3
-#: The regions ftws computes, in display order.
-REGION_NAMES = ("W0", "W1", "W2", "W3", "WF")
 
 # A range may exceed 360 degrees by this much (rounding of user input) and
 # still count as the full circle.

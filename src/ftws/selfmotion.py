@@ -67,8 +67,8 @@ from typing import cast
 import numpy as np
 import numpy.typing as npt
 
-from ._angles import in_interval, wrap_angle
 from ._constants import ANGLE_TOL, DEGENERATE_TOL, TWO_PI
+from .angles import in_interval, wrap_angle
 from .kinematics import forward_kinematics, ik_2r
 from .robot import JointLimits
 

@@ -41,12 +41,13 @@ def main() -> dict[str, dict[str, object]]:
         for name, verdict in why.items():
             mark = "in " if verdict.member else "out"
             print(f"  {name} {mark}  {verdict.reason}")
-            if verdict.uncovered:
-                lo, hi = verdict.uncovered[0]
-                joint = int(name[1])
-                w = ftws.what_if(ws.robot, point, joint, math.radians((lo + hi) / 2), np.zeros(3))
+            if verdict.uncovered_locks:
+                lo, hi = verdict.uncovered_locks[0]  # radians
+                joint = ftws.names.locked_joint(name)
+                w = ftws.what_if(ws.robot, point, joint, (lo + hi) / 2, np.zeros(3))
                 print(f"      what if: {w.message}")
-                defeats[name] = {"lock_deg": (lo + hi) / 2, "reached": w.reached, "gap": w.distance}
+                lock_deg = math.degrees((lo + hi) / 2)
+                defeats[name] = {"lock_deg": lock_deg, "reached": w.reached, "gap": w.distance}
         out[label] = {
             "manifolds": len(manifolds),
             "members": {name: v.member for name, v in why.items()},

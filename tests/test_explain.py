@@ -38,21 +38,21 @@ def test_explain_agrees_and_its_evidence_holds(robot: Robot) -> None:
                 assert in_interval(q[j], lim.lower - 1e-12, lim.span + 2e-12)
         for i in (1, 2, 3):
             verdict = why[f"W{i}"]
-            assert verdict.member == (verdict.uncovered == ())
-            for angle, q in verdict.post_failure:
+            assert verdict.member == (verdict.uncovered_locks == ())
+            for angle, q in verdict.post_failure_configs:
                 q = np.array(q)
-                assert math.isclose(math.degrees(q[i - 1]), angle, abs_tol=1e-9)
+                assert q[i - 1] == angle  # the lock angle is the configuration's, in radians
                 assert np.allclose(ftws.forward_kinematics(robot.links, q), point, atol=1e-9)
                 for j in (1, 2, 3):
                     if j != i:
                         lim = robot.healthy_limits(j)
                         assert in_interval(q[j - 1], lim.lower - 1e-12, lim.span + 2e-12)
-            for lo, hi in verdict.uncovered:
-                if hi - lo < 1e-3:
+            for lo, hi in verdict.uncovered_locks:
+                if hi - lo < math.radians(1e-3):
                     continue  # too thin to lock inside robustly
                 # Lock joint i in the middle of the uncovered stretch: the independent
                 # reference (an A_i of one angle) must find the point out of reach.
-                mid = 0.5 * (lo + hi)
+                mid = math.degrees(0.5 * (lo + hi))
                 art = [
                     (mid, mid) if j == i else (math.degrees(a.lower), math.degrees(a.upper))
                     for j, a in zip((1, 2, 3), robot.artificial)
@@ -71,3 +71,14 @@ def test_explain_rejects_bad_points() -> None:
     ws = ftws.compute(**PAPER)
     with pytest.raises(ValueError, match="point must be two finite numbers"):
         ws.explain((float("nan"), 0.0))
+
+
+def test_deprecated_degree_fields_still_read() -> None:
+    """``uncovered`` and ``post_failure`` (degrees) stay readable, with a DeprecationWarning."""
+    why = ftws.compute(**PAPER).explain((3.0, 0.0))["W3"]
+    with pytest.warns(DeprecationWarning, match="uncovered_locks"):
+        old = why.uncovered
+    assert old == tuple((math.degrees(a), math.degrees(b)) for a, b in why.uncovered_locks)
+    with pytest.warns(DeprecationWarning, match="post_failure_configs"):
+        post = why.post_failure
+    assert post == tuple((math.degrees(a), q) for a, q in why.post_failure_configs)

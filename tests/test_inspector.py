@@ -236,7 +236,10 @@ def test_projection_bars_html_draws_what_it_is_given():
     why = ws.explain(point)
     manifolds = preimage(ws.robot.links, point)
     covered = [covered_intervals(manifolds, j) for j in (1, 2, 3)]
-    uncovered = [list(why[f"W{j}"].uncovered) for j in (1, 2, 3)]
+    uncovered = [
+        [(math.degrees(lo), math.degrees(hi)) for lo, hi in why[f"W{j}"].uncovered_locks]
+        for j in (1, 2, 3)
+    ]
     html = projection_bars_html(PAPER["artificial"], covered, uncovered, (1, 3))
     for bad in ("<script", "src=", "href", "url(", "<link", "@import"):
         assert bad not in html
@@ -423,15 +426,15 @@ def test_what_if_agrees_with_explain(robot: Robot):
         why = ws.explain(point)
         for i in (1, 2, 3):
             verdict = why[f"W{i}"]
-            for lo, hi in verdict.uncovered:
-                if hi - lo < 1e-3:
+            for lo, hi in verdict.uncovered_locks:
+                if hi - lo < math.radians(1e-3):
                     continue  # too thin to lock inside robustly
-                lock = math.radians(0.5 * (lo + hi))
+                lock = 0.5 * (lo + hi)
                 w = what_if(robot, point, i, lock, [0.0, 0.0, 0.0])
                 assert not w.reached and w.distance > 0
                 seen_out += 1
-            for angle, q in verdict.post_failure:
-                w = what_if(robot, point, i, math.radians(angle), q)
+            for angle, q in verdict.post_failure_configs:
+                w = what_if(robot, point, i, angle, q)
                 assert w.reached
                 # From the explain configuration itself, what_if stays on it.
                 assert np.allclose(wrap_angle(w.post_q - np.array(q)), 0.0, atol=1e-9)

@@ -6,7 +6,8 @@
 ['W0', 'W1', 'W2', 'W3', 'WF']
 """
 
-from .boundaries import Arc, ParamCurve, Piece, candidates, candidates_w0, candidates_wi
+from .arrangement import Arc, ParamCurve, Piece
+from .boundaries import candidates, candidates_w0, candidates_wi
 from .design import OptimizeResult, SweepRow, optimize, sweep, sweep_figure, sweep_values
 from .inspector import WhatIf, what_if
 from .kinematics import forward_kinematics, ik_2r, jacobian, joint_positions, null_vector

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
-from ._constants import TWO_PI
+from .tolerances import TWO_PI
 
 __all__ = ["wrap_angle", "interval_offset", "in_interval"]
 

@@ -31,12 +31,12 @@ import numpy as np
 import numpy.typing as npt
 from scipy.optimize import minimize
 
-from ._constants import TWO_PI
 from .angles import in_interval, interval_offset, wrap_angle
 from .kinematics import forward_kinematics, jacobian
 from .membership import locked_configurations
 from .robot import N_JOINTS, REGION_NAMES, JointLimits, Robot
 from .selfmotion import SelfMotionManifold, _check_float, _check_links, _check_vector, preimage
+from .tolerances import TWO_PI
 from .workspace import Verdict
 
 __all__ = [

@@ -26,11 +26,11 @@ from collections.abc import Sequence
 import numpy as np
 import numpy.typing as npt
 
-from ._constants import GOLDEN
 from .angles import in_interval, interval_offset
 from .kinematics import ik_2r
 from .names import check_region_name
 from .robot import JointLimits, Robot
+from .tolerances import GOLDEN
 
 __all__ = [
     "locked_configurations",

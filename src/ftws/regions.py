@@ -12,7 +12,8 @@ an interior point.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+import itertools
+from collections.abc import Callable, Hashable, Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -20,27 +21,31 @@ import numpy.typing as npt
 import shapely
 from scipy.spatial import cKDTree
 
-from ._constants import EPS_FRACTION, EPS_MAX, EPS_MIN, SNAP_TOL, TANGENT_TOL
 from .angles import interval_offset
-from .boundaries import Arc, Curve, ParamCurve, Piece, split_into_pieces
+from .arrangement import Arc, Curve, Piece, restrict_curve, split_into_pieces
+from .tolerances import (
+    AREA_ROUNDING,
+    BISECT_STEPS,
+    CHECK_SAMPLES,
+    CLOSED_TOL,
+    DENSE_PAIRS,
+    DUPLICATE_TOL,
+    EPS_FRACTION,
+    EPS_MAX,
+    EPS_MIN,
+    REFINE_STEPS,
+    SIDE_POLYLINE_ERROR,
+    SNAP_TOL,
+    TANGENT_TOL,
+)
 
 __all__ = ["BoundaryPiece", "Region", "build_region", "restrict_curve"]
 
 Array = npt.NDArray[np.float64]
 Membership = Callable[[Array], npt.NDArray[np.bool_]]
 
-#: Points per piece at which :func:`split_where_tests_change` repeats the two-sided test.
-_CHECK_SAMPLES = 9
-#: Polygon refinements (each 10 times finer) before the arrangement-wide fallback.
-_REFINE_STEPS = 5
-#: Up to this many pieces, close pairs are found from the full distance matrix.
-_DENSE_PAIRS = 200
-#: Boundary pieces whose ends and middles all lie this close (relative) trace one path.
-_DUPLICATE_TOL = 1e-8
-#: Largest gap (relative to the reach) between a boundary piece's end and the next start.
-_CLOSED_TOL = 1e-6
-#: Bisection steps locating a change of the two-sided test along a piece.
-_BISECT_STEPS = 40
+# Numbers the regions built without a key, so that each gets its own.
+_UNKEYED = itertools.count()
 
 
 @dataclass(frozen=True, eq=False)
@@ -76,7 +81,15 @@ class BoundaryPiece:
 
 @dataclass(frozen=True, eq=False)
 class Region:
-    """One computed region: exact area, polygon, pieces and the curves they came from."""
+    """One computed region: exact area, polygon, pieces and the curves they came from.
+
+    ``key`` is stable and hashable: the inputs the region depends on (for the
+    regions of :func:`ftws.compute`, exactly the engine cache's key, see
+    :func:`ftws.workspace.region_key`). Two regions with equal keys are the same
+    region, so a layer above (the GUI's drawing cache) may cache data derived
+    from a region on ``region.key``; a region built without a key gets a unique
+    one.
+    """
 
     name: str
     area: float
@@ -89,13 +102,8 @@ class Region:
     #: False where the area comes from the finest polygon (within perimeter *
     #: max_error) because the piece tests and the enclosed faces disagreed.
     exact_area: bool = True
-
-
-def restrict_curve(curve: Curve, ta: float, tb: float) -> Curve:
-    """The part of ``curve`` between parameters ``ta < tb``."""
-    if isinstance(curve, Arc):
-        return replace(curve, phi0=ta, span=tb - ta)
-    return ParamCurve(func=curve.func, links=curve.links, t0=ta, t1=tb, family=curve.family)
+    #: The inputs the region depends on (see the class notes).
+    key: Hashable = None
 
 
 def _distance_to_curves(points: Array, curves: Sequence[Curve], scale: float) -> Array:
@@ -121,7 +129,7 @@ def _distance_to_curves(points: Array, curves: Sequence[Curve], scale: float) ->
     for k, c in enumerate(curves):
         if isinstance(c, Arc):
             continue
-        poly = c.point(c.samples(c.t0, c.t1, 1e-4 * scale))
+        poly = c.point(c.samples(c.t0, c.t1, SIDE_POLYLINE_ERROR * scale))
         seg = shapely.linestrings(poly)
         out[:, k] = shapely.distance(shapely.points(points), seg)
     return out
@@ -165,14 +173,14 @@ def _side_tests(
     # are one boundary too, however far apart their rounding puts them.
     col = [k for k, c in enumerate(curves) if isinstance(c, Arc)]
     if col and is_arc.any():
-        tol = TANGENT_TOL * scale
+        near = TANGENT_TOL * scale
         own = np.flatnonzero(is_arc)
         oc = np.array([curves_of[k].center for k in own])  # type: ignore[union-attr]
         orad = np.array([curves_of[k].radius for k in own])  # type: ignore[union-attr]
         cc = np.array([curves[k].center for k in col])  # type: ignore[union-attr]
         crad = np.array([curves[k].radius for k in col])  # type: ignore[union-attr]
         d = np.hypot(oc[:, None, 0] - cc[None, :, 0], oc[:, None, 1] - cc[None, :, 1])
-        same = (d <= tol) & (np.abs(orad[:, None] - crad[None, :]) <= tol)
+        same = (d <= near) & (np.abs(orad[:, None] - crad[None, :]) <= near)
         sub = dist[np.ix_(own, col)]
         sub[same] = np.inf
         dist[np.ix_(own, col)] = sub
@@ -198,7 +206,7 @@ def classify_pieces(
         for k, p in enumerate(pieces)
         if in_left[k] != in_right[k] and norm[k] > 0
     ]
-    return _without_duplicates(kept, _DUPLICATE_TOL * scale)
+    return _without_duplicates(kept, DUPLICATE_TOL * scale)
 
 
 def _oriented_points(boundary: Sequence[BoundaryPiece]) -> Array:
@@ -251,7 +259,7 @@ def _without_duplicates(boundary: list[BoundaryPiece], tol: float) -> list[Bound
 
 def _close_pairs(a: Array, b: Array, tol: float) -> list[tuple[int, int]]:
     """Index pairs ``(i, j)``, ``i != j``, with ``|a[i] - b[j]| <= tol`` (rows are points)."""
-    if len(a) <= _DENSE_PAIRS:
+    if len(a) <= DENSE_PAIRS:
         d = np.sqrt(((a[:, None, :] - b[None, :, :]) ** 2).sum(axis=-1))
         np.fill_diagonal(d, np.inf)
         return [(int(i), int(j)) for i, j in np.argwhere(d <= tol)]
@@ -264,7 +272,7 @@ def split_where_tests_change(
     curves: Sequence[Curve],
     membership: Membership,
     scale: float,
-    samples: int = _CHECK_SAMPLES,
+    samples: int = CHECK_SAMPLES,
 ) -> list[Piece]:
     """Split pieces whose two-sided test changes along them, where it changes.
 
@@ -273,7 +281,7 @@ def split_where_tests_change(
     piece then changes from boundary to not-boundary part way. Each piece is
     tested at ``samples`` interior points; where consecutive verdicts differ,
     the change is located by bisection on the parameter (to
-    ``2**-_BISECT_STEPS`` of the gap) and the piece is cut there.
+    ``2**-BISECT_STEPS`` of the gap) and the piece is cut there.
     """
     if not pieces:
         return []
@@ -292,7 +300,7 @@ def split_where_tests_change(
     hi = ta[k_idx] + frac[s_idx + 1] * (tb - ta)[k_idx]
     code_lo = code[k_idx, s_idx]
     change_curves = [pieces[k].curve for k in k_idx]
-    for _ in range(_BISECT_STEPS):
+    for _ in range(BISECT_STEPS):
         m = 0.5 * (lo + hi)
         left, right, _ = _side_tests(change_curves, m, curves, membership, scale)
         same = (left.astype(np.int8) * 2 + right.astype(np.int8)) == code_lo
@@ -371,8 +379,14 @@ def build_region(
     membership: Membership,
     scale: float,
     max_error: float,
+    *,
+    key: Hashable = None,
 ) -> Region:
     """Split, classify and assemble one region from its candidate curves.
+
+    ``membership`` is the exact test of the region (points ``(N, 2)`` to
+    ``(N,)`` bool): this module knows no kinematics. ``key`` becomes
+    :attr:`Region.key` (a unique key when it is None).
 
     The polygon's area must match the exact area within ``perimeter *
     max_error`` (its chords' deviation). Where a region has features thinner
@@ -387,10 +401,10 @@ def build_region(
     error = max_error
     exact = True
     checked = False
-    for _ in range(_REFINE_STEPS):
+    for _ in range(REFINE_STEPS):
         geometry, perimeter = polygons_from_boundary(boundary, membership, scale, error)
-        agrees = abs(geometry.area - area) <= perimeter * error + 1e-12 * scale * scale
-        if agrees and boundary_is_closed(boundary, _CLOSED_TOL * scale):
+        agrees = abs(geometry.area - area) <= perimeter * error + AREA_ROUNDING * scale * scale
+        if agrees and boundary_is_closed(boundary, CLOSED_TOL * scale):
             break
         if not checked:
             # First suspect a meeting point the splitter missed: cut the pieces
@@ -423,6 +437,7 @@ def build_region(
         n_pieces=len(pieces),
         max_error=error,
         exact_area=exact,
+        key=("unkeyed", name, next(_UNKEYED)) if key is None else key,
     )
 
 
@@ -438,7 +453,7 @@ def boundary_is_closed(boundary: Sequence[BoundaryPiece], tol: float) -> bool:
         return True
     path = _oriented_points(boundary)
     starts, stops = path[:, 0], path[:, 2]
-    if len(boundary) <= _DENSE_PAIRS:
+    if len(boundary) <= DENSE_PAIRS:
         gaps = np.sqrt(((stops[:, None, :] - starts[None, :, :]) ** 2).sum(axis=-1))
         return bool(np.all(gaps.min(axis=1) <= tol))
     dist, _ = cKDTree(starts).query(stops)
@@ -447,7 +462,7 @@ def boundary_is_closed(boundary: Sequence[BoundaryPiece], tol: float) -> bool:
 
 def _green_area(boundary: Sequence[BoundaryPiece], scale: float) -> float:
     area = float(sum(bp.orientation * bp.piece.green() for bp in boundary))
-    return max(area, 0.0) if area > -1e-12 * scale * scale else area
+    return max(area, 0.0) if area > -AREA_ROUNDING * scale * scale else area
 
 
 def _polyline_length(points: Array) -> float:

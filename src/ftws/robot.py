@@ -11,8 +11,8 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from ._constants import TWO_PI
 from .names import N_JOINTS, REGION_NAMES
+from .tolerances import TWO_PI
 
 __all__ = ["JointLimits", "Robot", "N_JOINTS", "REGION_NAMES"]
 

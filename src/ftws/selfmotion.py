@@ -67,10 +67,10 @@ from typing import cast
 import numpy as np
 import numpy.typing as npt
 
-from ._constants import ANGLE_TOL, DEGENERATE_TOL, TWO_PI
 from .angles import in_interval, wrap_angle
 from .kinematics import forward_kinematics, ik_2r
 from .robot import JointLimits
+from .tolerances import ANGLE_TOL, DEGENERATE_TOL, TWO_PI
 
 __all__ = [
     "SelfMotionManifold",

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import threading
+import warnings
 from collections import OrderedDict
 from collections.abc import Callable, Hashable, Sequence
 from dataclasses import dataclass, field
@@ -11,17 +12,27 @@ import numpy as np
 import numpy.typing as npt
 import shapely
 
-from ._constants import DEFAULT_RESOLUTION
-from .boundaries import Curve, candidates
+from .arrangement import Curve, restrict_curve
+from .boundaries import candidates
 from .membership import check_region_name, lock_angle_report, region_contains
-from .regions import BoundaryPiece, Region, build_region, restrict_curve
-from .robot import REGION_NAMES, Robot
+from .names import (
+    FAILURE_TOLERANT,
+    JOINTS,
+    POST_FAILURE,
+    PRE_FAILURE,
+    REGION_NAMES,
+    locked_joint,
+    post_failure_region,
+)
+from .regions import BoundaryPiece, Membership, Region, build_region
+from .robot import Robot
+from .tolerances import CACHE_SIZE, DEFAULT_RESOLUTION
 
-__all__ = ["Verdict", "Workspace", "compute", "compute_robot", "clear_cache"]
+__all__ = ["Verdict", "Workspace", "clear_cache", "compute", "compute_robot", "region_key"]
 
-# Recently computed regions, keyed by exactly the inputs each depends on, so
-# that dragging one slider recomputes only the regions that slider changes.
-_CACHE_SIZE = 96
+# Recently computed regions, keyed by exactly the inputs each depends on
+# (region_key), so that dragging one slider recomputes only the regions that
+# slider changes. A hit returns the same Region object; its key is region.key.
 _cache: OrderedDict[Hashable, Region] = OrderedDict()
 _cache_lock = threading.Lock()
 
@@ -41,25 +52,44 @@ def _cached(key: Hashable, build: Callable[[], Region]) -> Region:
     region = build()
     with _cache_lock:
         _cache[key] = region
-        while len(_cache) > _CACHE_SIZE:
+        while len(_cache) > CACHE_SIZE:
             _cache.popitem(last=False)
     return region
 
 
-def _region_key(robot: Robot, name: str, max_error: float) -> Hashable:
-    """The inputs region ``name`` depends on (W_i: A_i and the other joints' B_j)."""
-    if name == "W0":
+def region_key(robot: Robot, name: str, max_error: float) -> Hashable:
+    """The inputs region ``name`` of ``robot`` depends on: the engine's cache key.
+
+    W0 depends on the links and every ``A_j``; ``W_i`` on the links, ``A_i``
+    and the other joints' ``B_j``; WF on the whole robot (its failure set
+    included). Every region also depends on ``max_error``. The key is stored
+    as :attr:`Region.key`: equal keys mean the same region, so drawing data
+    may be cached on it.
+
+    Examples
+    --------
+    >>> a = Robot.from_degrees([1, 2, 1], [(-11, 11), (-100, 100), (-150, 150)])
+    >>> b = Robot.from_degrees([1, 2, 1], [(-11, 11), (-100, 100), (-90, 90)])
+    >>> region_key(a, "W1", 1e-3) == region_key(b, "W1", 1e-3)  # W1 ignores A3
+    True
+    >>> region_key(a, "W3", 1e-3) == region_key(b, "W3", 1e-3)
+    False
+    """
+    check_region_name(name)
+    if name == PRE_FAILURE:
         return (name, robot.links, robot.artificial, max_error)
-    if name == "WF":
+    if name == FAILURE_TOLERANT:
         return (name, robot, max_error)
-    i = int(name[1])
-    others = tuple(robot.physical[j - 1] for j in (1, 2, 3) if j != i)
+    i = locked_joint(name)
+    others = tuple(robot.physical[j - 1] for j in JOINTS if j != i)
     return (name, robot.links, robot.artificial[i - 1], others, max_error)
 
 
 @dataclass(frozen=True)
 class Verdict:
     """Why a point is, or is not, in one region (see :meth:`Workspace.explain`).
+
+    Every angle is in radians; only ``reason`` (text for a person) speaks degrees.
 
     Attributes
     ----------
@@ -71,21 +101,48 @@ class Verdict:
     configuration : tuple of float or None
         W0: a configuration (radians) inside the artificial limits that reaches
         the point, if any.
-    uncovered : tuple of (lo, hi)
-        W1-W3: the lock angles (degrees) of ``A_i`` after which the point is
-        out of reach.
-    post_failure : tuple of (lock angle, configuration)
-        W1-W3: for each covered stretch of ``A_i``, a lock angle (degrees) and
+    uncovered_locks : tuple of (lo, hi)
+        W1-W3: the lock angles (radians) of ``A_i`` after which the point is
+        out of reach, as intervals.
+    post_failure_configs : tuple of (lock angle, configuration)
+        W1-W3: for each covered stretch of ``A_i``, a lock angle (radians) and
         a post-failure configuration (radians, healthy joints within their
         physical limits) that reaches the point.
+
+    Examples
+    --------
+    >>> v = Verdict("W3", False, "lost", uncovered_locks=((-np.pi / 2, -np.pi / 4),))
+    >>> v.uncovered_locks[0][0] == -np.pi / 2
+    True
     """
 
     region: str
     member: bool
     reason: str
     configuration: tuple[float, float, float] | None = None
-    uncovered: tuple[tuple[float, float], ...] = ()
-    post_failure: tuple[tuple[float, tuple[float, float, float]], ...] = ()
+    uncovered_locks: tuple[tuple[float, float], ...] = ()
+    post_failure_configs: tuple[tuple[float, tuple[float, float, float]], ...] = ()
+
+    @property
+    def uncovered(self) -> tuple[tuple[float, float], ...]:
+        """Deprecated: :attr:`uncovered_locks` in degrees (use ``uncovered_locks``, radians)."""
+        warnings.warn(
+            "Verdict.uncovered (degrees) is deprecated; use Verdict.uncovered_locks (radians)",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return tuple((float(np.degrees(a)), float(np.degrees(b))) for a, b in self.uncovered_locks)
+
+    @property
+    def post_failure(self) -> tuple[tuple[float, tuple[float, float, float]], ...]:
+        """Deprecated: :attr:`post_failure_configs` with the lock angle in degrees."""
+        warnings.warn(
+            "Verdict.post_failure (lock angles in degrees) is deprecated; use "
+            "Verdict.post_failure_configs (radians)",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return tuple((float(np.degrees(a)), q) for a, q in self.post_failure_configs)
 
 
 def _as_q(q: npt.NDArray[np.float64]) -> tuple[float, float, float]:
@@ -144,17 +201,18 @@ class Workspace:
         --------
         >>> ws = compute((1, 2, 1), [(-11, 11), (-100, 100), (-150, 150)])
         >>> why = ws.explain((3.0, 0.0))
-        >>> why["W3"].member, why["W3"].uncovered[0][0] == -150.0
-        (False, True)
+        >>> lo, hi = why["W3"].uncovered_locks[0]  # radians: joint 3 locked in [-150, -97.2] deg
+        >>> why["W3"].member, round(float(np.degrees(lo)), 6)
+        (False, -150.0)
         """
         xy = np.asarray(point, dtype=float).reshape(1, 2)
         if not np.all(np.isfinite(xy)):
             raise ValueError(f"point must be two finite numbers, got {point!r}")
         out: dict[str, Verdict] = {}
-        for name in ("W0", "W1", "W2", "W3"):
+        for name in (PRE_FAILURE, *POST_FAILURE):
             member = bool(self.contains(name, xy)[0])
             spans, configs = lock_angle_report(self.robot, name, xy[0])
-            if name == "W0":
+            if name == PRE_FAILURE:
                 found = [c for (_, _, ok), c in zip(spans, configs) if ok and len(c)]
                 q = _as_q(found[0]) if found else None
                 reason = (
@@ -164,29 +222,36 @@ class Workspace:
                 )
                 out[name] = Verdict(name, member, reason, configuration=q)
                 continue
-            uncovered = tuple(
-                (float(np.degrees(a)), float(np.degrees(b))) for a, b, ok in spans if not ok
-            )
+            joint = locked_joint(name)
+            uncovered = tuple((float(a), float(b)) for a, b, ok in spans if not ok)
             post = tuple(
-                (float(np.degrees(c[int(name[1]) - 1])), _as_q(c))
+                (float(c[joint - 1]), _as_q(c))
                 for (_, _, ok), c in zip(spans, configs)
                 if ok and len(c)
             )
-            joint = name[1]
             if member:
                 reason = f"reachable for every lock angle of joint {joint} in A{joint}"
             else:
-                ranges = ", ".join(f"[{a:.2f}, {b:.2f}]" for a, b in uncovered)
+                ranges = ", ".join(
+                    f"[{np.degrees(a):.2f}, {np.degrees(b):.2f}]" for a, b in uncovered
+                )
                 reason = f"out of reach after joint {joint} locks in {ranges} deg"
-            out[name] = Verdict(name, member, reason, uncovered=uncovered, post_failure=post)
-        member = bool(self.contains("WF", xy)[0])
-        failing = [n for n in ["W0"] + [f"W{i}" for i in self.robot.failures] if not out[n].member]
+            out[name] = Verdict(
+                name,
+                member,
+                reason,
+                uncovered_locks=uncovered,
+                post_failure_configs=post,
+            )
+        member = bool(self.contains(FAILURE_TOLERANT, xy)[0])
+        parts = [PRE_FAILURE, *(post_failure_region(i) for i in self.robot.failures)]
+        failing = [n for n in parts if not out[n].member]
         reason = (
             "in W0 and in every W_i of the failure set"
             if member
             else "not in " + ", ".join(failing)
         )
-        out["WF"] = Verdict("WF", member, reason)
+        out[FAILURE_TOLERANT] = Verdict(FAILURE_TOLERANT, member, reason)
         return out
 
     # -- inspection ----------------------------------------------------------
@@ -244,19 +309,21 @@ def compute_robot(robot: Robot, *, resolution: float | None = None) -> Workspace
     if not max_error > 0:
         raise ValueError(f"resolution must be positive, got {resolution!r}")
     regions: dict[str, Region] = {}
-    for name in ("W0", "W1", "W2", "W3"):
+    for name in (PRE_FAILURE, *POST_FAILURE):
 
         def member(pts: npt.NDArray[np.float64], name: str = name) -> npt.NDArray[np.bool_]:
             return region_contains(robot, name, pts)
 
-        def build(name: str = name, member: Callable = member) -> Region:
-            return build_region(name, candidates(robot, name), member, scale, max_error)
+        key = region_key(robot, name, max_error)
 
-        regions[name] = _cached(_region_key(robot, name, max_error), build)
-    parts = ["W0"] + [f"W{i}" for i in robot.failures]
+        def build(name: str = name, member: Membership = member, key: Hashable = key) -> Region:
+            return build_region(name, candidates(robot, name), member, scale, max_error, key=key)
+
+        regions[name] = _cached(key, build)
+    parts = [PRE_FAILURE, *(post_failure_region(i) for i in robot.failures)]
 
     def member_wf(pts: npt.NDArray[np.float64]) -> npt.NDArray[np.bool_]:
-        return region_contains(robot, "WF", pts)
+        return region_contains(robot, FAILURE_TOLERANT, pts)
 
     def build_wf() -> Region:
         # WF's boundary lies on its parts' boundaries. A part whose area came from
@@ -271,9 +338,10 @@ def compute_robot(robot: Robot, *, resolution: float | None = None) -> Workspace
                 ]
             else:
                 curves += list(region.candidates)
-        return build_region("WF", curves, member_wf, scale, max_error)
+        return build_region(FAILURE_TOLERANT, curves, member_wf, scale, max_error, key=wf_key)
 
-    regions["WF"] = _cached(_region_key(robot, "WF", max_error), build_wf)
+    wf_key = region_key(robot, FAILURE_TOLERANT, max_error)
+    regions[FAILURE_TOLERANT] = _cached(wf_key, build_wf)
     return Workspace(robot=robot, regions=regions, max_error=max_error)
 
 
@@ -281,7 +349,7 @@ def compute(
     links: Sequence[float],
     artificial: Sequence[Sequence[float]],
     physical: Sequence[Sequence[float] | None] | None = None,
-    failures: Sequence[int] = (1, 2, 3),
+    failures: Sequence[int] = JOINTS,
     *,
     resolution: float | None = None,
 ) -> Workspace:

@@ -7,7 +7,7 @@ import math
 import pytest
 
 import ftws
-from ftws.robot import JointLimits, Robot
+from ftws.robot import Design, JointLimits, Robot
 
 from ._helpers import PAPER
 
@@ -79,17 +79,43 @@ def test_artificial_inside_physical_modulo_full_turn() -> None:
     assert not phys.contains_interval(JointLimits(math.radians(150), math.radians(170)))
 
 
-def test_from_radians_matches_degrees() -> None:
-    a = Robot.from_radians((1, 2, 1), [(-0.2, 0.2), (-1, 1), (-2, 2)])
-    b = Robot.from_degrees(
-        (1, 2, 1),
-        [
-            (math.degrees(-0.2), math.degrees(0.2)),
-            (math.degrees(-1), math.degrees(1)),
-            (math.degrees(-2), math.degrees(2)),
-        ],
+def test_design_round_trips_through_the_robot_and_json() -> None:
+    design = Design.from_values(
+        (1, 2, 1), [(-11, 11), (170, 190), (0, 360)], [None, (160, 200), None], (3, 1)
     )
-    assert a == b
+    assert design.failures == (1, 3)
+    robot = design.to_robot()
+    assert robot.design() == design
+    assert Design.from_json(design.to_json()) == design
+    # The untagged form is Workspace.summary()["robot"], and reads back too.
+    assert robot.to_degrees() == design.to_dict(tagged=False)
+    assert Design.from_dict(robot.to_degrees()) == design
+    assert design.compute_kwargs()["physical"] == [None, (160.0, 200.0), None]
+    assert Design.from_values((1, 1, 1), [(0, 0)] * 3).compute_kwargs()["physical"] is None
+
+
+@pytest.mark.parametrize(
+    ("data", "error", "match"),
+    [
+        ([1, 2], ValueError, "a design must be a JSON object, got list"),
+        ({"format": "x", "links": [1, 1, 1]}, ValueError, "format must be 'ftws-design'"),
+        ({"version": 2, "links": [1, 1, 1]}, ValueError, "version must be 1, got 2"),
+        ({"links": [1, 1, 1]}, ValueError, "design is missing the key 'artificial'"),
+        ({"links": [1, "a", 1], "artificial": [[0, 0]] * 3}, ValueError, r"links\[1\] must be a"),
+        ({"links": [1] * 3, "artificial": [[0, 0]] * 2}, ValueError, "artificial must have 3"),
+        ({"links": [1] * 3, "artificial": [[1, 0]] * 3}, ValueError, r"lo must be <= hi"),
+        ({"links": [1] * 3, "artificial": [[0, 0]] * 3, "failures": [4]}, ValueError, "joint 4"),
+        ({"links": [1] * 3, "artificial": [[0, 0]] * 3, "failures": 3}, ValueError, "failures"),
+    ],
+)
+def test_design_from_dict_names_the_field(data: object, error: type, match: str) -> None:
+    with pytest.raises(error, match=match):
+        Design.from_dict(data)
+
+
+def test_design_from_dict_can_raise_type_errors_for_non_numbers() -> None:
+    with pytest.raises(TypeError, match=r"links\[0\] must be a number, got 'a'"):
+        Design.from_dict({"links": ["a", 1, 1], "artificial": [[0, 0]] * 3}, error=TypeError)
 
 
 def test_failures_accept_any_collection() -> None:

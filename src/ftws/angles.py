@@ -1,13 +1,16 @@
-"""Angle wrapping and circular intervals: the only place angles are wrapped."""
+"""Angle wrapping and circular intervals (:class:`JointLimits`): the only place angles wrap."""
 
 from __future__ import annotations
+
+import math
+from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
 
-from .tolerances import TWO_PI
+from .tolerances import LIMITS_ROUNDING, TWO_PI
 
-__all__ = ["wrap_angle", "interval_offset", "in_interval"]
+__all__ = ["JointLimits", "wrap_angle", "interval_offset", "in_interval"]
 
 
 def wrap_angle(q: npt.ArrayLike) -> npt.NDArray[np.float64]:
@@ -48,3 +51,57 @@ def in_interval(q: npt.ArrayLike, lower: float, span: float) -> npt.NDArray[np.b
     if span >= TWO_PI:
         return np.ones(np.shape(q), dtype=bool)
     return interval_offset(q, lower) <= span
+
+
+@dataclass(frozen=True)
+class JointLimits:
+    """A closed joint interval ``[lower, upper]`` in radians, ``upper - lower <= 2 pi``.
+
+    The interval is circular: ``lower = 170 deg, upper = 190 deg`` crosses +-180 degrees.
+    A span of ``2 pi`` is a joint that turns freely.
+
+    Examples
+    --------
+    >>> JointLimits(-1.0, 1.0).contains_interval(JointLimits(0.0, 0.5))
+    True
+    >>> JointLimits.full().is_full, JointLimits.full().ends()
+    (True, ())
+    """
+
+    lower: float
+    upper: float
+
+    @property
+    def span(self) -> float:
+        """Width of the interval in radians (``2 pi`` for a full circle)."""
+        return min(self.upper - self.lower, TWO_PI)
+
+    @property
+    def is_full(self) -> bool:
+        """Whether the interval is the whole circle."""
+        return self.upper - self.lower >= TWO_PI
+
+    def ends(self) -> tuple[float, ...]:
+        """The limit angles a joint can stop at: none for a full circle."""
+        if self.is_full:
+            return ()
+        if self.upper == self.lower:
+            return (self.lower,)
+        return (self.lower, self.upper)
+
+    def contains_interval(self, other: JointLimits) -> bool:
+        """Whether ``other`` lies inside this interval (modulo ``2 pi``)."""
+        if self.is_full:
+            return True
+        if other.is_full:
+            return False
+        start = (other.lower - self.lower) % TWO_PI
+        # Tolerate rounding of limits given in degrees.
+        if start > TWO_PI - LIMITS_ROUNDING:
+            start = 0.0
+        return start + other.span <= self.span + LIMITS_ROUNDING
+
+    @classmethod
+    def full(cls) -> JointLimits:
+        """The full circle ``[-pi, pi]``: a joint without limits."""
+        return cls(-math.pi, math.pi)

@@ -1,99 +1,41 @@
-"""The robot description: link lengths, joint limits and the failure set.
+"""The robot: :class:`Robot` (radians, checked) and :class:`Design` (degrees, as a user gives it).
 
-Everything in this module is in radians and in the units of the link
-lengths, except the :meth:`Robot.from_degrees` constructor, which is where
-degrees given by a user are checked and converted, once.
+A :class:`Robot` is what the engine computes with: link lengths, artificial
+limits ``A_i`` and physical limits ``B_i`` as :class:`JointLimits` in
+radians, and the failure set. A :class:`Design` is the same robot as plain
+data in degrees, the one record for a robot at the user-facing edges: the
+GUI edits it and saves it (:meth:`Design.to_dict`, the ``"ftws-design"``
+file format), :func:`ftws.optimize` returns one, and the CLI prints one.
+Degrees turn into radians once, in :meth:`Robot.from_degrees`.
 """
 
 from __future__ import annotations
 
+import json
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
-from .names import N_JOINTS, REGION_NAMES
+from . import validation as check
+from .angles import JointLimits
+from .names import JOINTS, N_JOINTS, REGION_NAMES
 from .tolerances import TWO_PI
 
-__all__ = ["JointLimits", "Robot", "N_JOINTS", "REGION_NAMES"]
+__all__ = [
+    "DESIGN_FORMAT",
+    "DESIGN_VERSION",
+    "Design",
+    "JointLimits",
+    "N_JOINTS",
+    "REGION_NAMES",
+    "Robot",
+]
 
+#: Tag and version written into saved design files.
+DESIGN_FORMAT = "ftws-design"
+DESIGN_VERSION = 1
 
-# A range may exceed 360 degrees by this much (rounding of user input) and
-# still count as the full circle.
-_FULL_SLACK_DEG = 1e-9
-
-
-@dataclass(frozen=True)
-class JointLimits:
-    """A closed joint interval ``[lower, upper]`` in radians, ``upper - lower <= 2 pi``.
-
-    The interval is circular: ``lower = 170 deg, upper = 190 deg`` crosses +-180 degrees.
-    A span of ``2 pi`` is a joint that turns freely.
-    """
-
-    lower: float
-    upper: float
-
-    @property
-    def span(self) -> float:
-        """Width of the interval in radians (``2 pi`` for a full circle)."""
-        return min(self.upper - self.lower, TWO_PI)
-
-    @property
-    def is_full(self) -> bool:
-        """Whether the interval is the whole circle."""
-        return self.upper - self.lower >= TWO_PI
-
-    def ends(self) -> tuple[float, ...]:
-        """The limit angles a joint can stop at: none for a full circle."""
-        if self.is_full:
-            return ()
-        if self.upper == self.lower:
-            return (self.lower,)
-        return (self.lower, self.upper)
-
-    def contains_interval(self, other: JointLimits) -> bool:
-        """Whether ``other`` lies inside this interval (modulo ``2 pi``)."""
-        if self.is_full:
-            return True
-        if other.is_full:
-            return False
-        start = (other.lower - self.lower) % TWO_PI
-        # Tolerate rounding of limits given in degrees.
-        if start > TWO_PI - 1e-12:
-            start = 0.0
-        return start + other.span <= self.span + 1e-12
-
-    @classmethod
-    def full(cls) -> JointLimits:
-        """The full circle ``[-pi, pi]``: a joint without limits."""
-        return cls(-math.pi, math.pi)
-
-
-def _check_number(value: object, field: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        try:
-            value = float(value)  # type: ignore[arg-type]
-        except (TypeError, ValueError):
-            raise TypeError(f"{field} must be a number, got {value!r}") from None
-    value = float(value)
-    if not math.isfinite(value):
-        raise ValueError(f"{field} must be a finite number, got {value!r}")
-    return value
-
-
-def _check_pair(pair: object, field: str) -> tuple[float, float]:
-    if isinstance(pair, (str, bytes)) or not hasattr(pair, "__len__") or len(pair) != 2:
-        raise ValueError(f"{field} must be a pair (lo, hi) in degrees, got {pair!r}")
-    lo = _check_number(pair[0], f"{field} lo")
-    hi = _check_number(pair[1], f"{field} hi")
-    if lo > hi:
-        raise ValueError(f"{field}: lo must be <= hi, got lo={lo!r}, hi={hi!r}")
-    if hi - lo > 360.0 + _FULL_SLACK_DEG:
-        raise ValueError(
-            f"{field}: a joint range spans at most 360 degrees, got lo={lo!r}, hi={hi!r} "
-            f"(span {hi - lo!r})"
-        )
-    return lo, hi
+Pair = tuple[float, float]
 
 
 def _limits_from_degrees(lo: float, hi: float) -> JointLimits:
@@ -102,22 +44,12 @@ def _limits_from_degrees(lo: float, hi: float) -> JointLimits:
     return JointLimits(math.radians(lo), math.radians(hi))
 
 
-def _check_joint_list(values: object, field: str) -> list[object]:
-    if isinstance(values, (str, bytes)) or not hasattr(values, "__len__"):
-        raise ValueError(f"{field} must be a sequence of {N_JOINTS} entries, got {values!r}")
-    if len(values) != N_JOINTS:
-        raise ValueError(
-            f"{field} must have {N_JOINTS} entries (one per joint), got {len(values)}: {values!r}"
-        )
-    return list(values)
-
-
 @dataclass(frozen=True)
 class Robot:
     """A planar 3R arm with artificial limits, optional physical limits and a failure set.
 
     Build it with :meth:`Robot.from_degrees` (checked input in degrees) or
-    :meth:`Robot.from_radians`.
+    :meth:`Design.to_robot`; :meth:`design` gives it back in degrees.
 
     Attributes
     ----------
@@ -142,7 +74,7 @@ class Robot:
         links: Sequence[float],
         artificial: Sequence[Sequence[float]],
         physical: Sequence[Sequence[float] | None] | None = None,
-        failures: Sequence[int] = (1, 2, 3),
+        failures: Sequence[int] = JOINTS,
     ) -> Robot:
         """Check user input given in degrees and build the robot.
 
@@ -175,27 +107,18 @@ class Robot:
         ...
         ValueError: links[1] (l2) must be positive, got 0.0
         """
-        link_list = _check_joint_list(links, "links")
-        lengths = []
-        for k, value in enumerate(link_list):
-            length = _check_number(value, f"links[{k}] (l{k + 1})")
-            if length <= 0.0:
-                raise ValueError(f"links[{k}] (l{k + 1}) must be positive, got {length!r}")
-            lengths.append(length)
-
-        art_list = _check_joint_list(artificial, "artificial")
+        lengths = check.link_lengths(links)
         art = []
-        for k, pair in enumerate(art_list):
-            lo, hi = _check_pair(pair, f"artificial[{k}] (joint {k + 1})")
+        for k, pair in enumerate(check.entries(artificial, "artificial")):
+            lo, hi = check.range_deg(pair, f"artificial[{k}] (joint {k + 1})")
             art.append(_limits_from_degrees(lo, hi))
 
-        phys: list[JointLimits | None] = [None, None, None]
+        phys: list[JointLimits | None] = [None] * N_JOINTS
         if physical is not None:
-            phys_list = _check_joint_list(physical, "physical")
-            for k, pair in enumerate(phys_list):
+            for k, pair in enumerate(check.entries(physical, "physical")):
                 if pair is None:
                     continue
-                lo, hi = _check_pair(pair, f"physical[{k}] (joint {k + 1})")
+                lo, hi = check.range_deg(pair, f"physical[{k}] (joint {k + 1})")
                 phys[k] = _limits_from_degrees(lo, hi)
 
         for k in range(N_JOINTS):
@@ -207,46 +130,13 @@ class Robot:
                     f"artificial[{k}] (joint {k + 1}) = ({a_deg[0]:g}, {a_deg[1]:g}) deg must lie "
                     f"inside physical[{k}] = ({b_deg[0]:g}, {b_deg[1]:g}) deg"
                 )
-
-        if isinstance(failures, (str, bytes)) or not isinstance(failures, Sequence):
-            try:
-                failures = list(failures)  # type: ignore[call-overload]
-            except TypeError:
-                raise ValueError(
-                    f"failures must be a collection of joints from (1, 2, 3), got {failures!r}"
-                ) from None
-        fails = set()
-        for joint in failures:
-            if isinstance(joint, bool) or joint not in (1, 2, 3):
-                raise ValueError(f"failures: unknown joint {joint!r}; valid joints are 1, 2, 3")
-            fails.add(int(joint))
+        fails = check.failure_set(failures)
         return cls(
             links=(lengths[0], lengths[1], lengths[2]),
             artificial=(art[0], art[1], art[2]),
             physical=(phys[0], phys[1], phys[2]),
-            failures=tuple(sorted(fails)),
+            failures=fails,
         )
-
-    @classmethod
-    def from_radians(
-        cls,
-        links: Sequence[float],
-        artificial: Sequence[Sequence[float]],
-        physical: Sequence[Sequence[float] | None] | None = None,
-        failures: Sequence[int] = (1, 2, 3),
-    ) -> Robot:
-        """Like :meth:`from_degrees`, with every angle in radians."""
-
-        def deg(pair: Sequence[float] | None) -> tuple[float, float] | None:
-            if pair is None:
-                return None
-            if isinstance(pair, Sequence) and len(pair) == 2:
-                return (math.degrees(float(pair[0])), math.degrees(float(pair[1])))
-            return pair  # type: ignore[return-value]  # let from_degrees report it
-
-        art = [deg(p) for p in artificial]
-        phys = None if physical is None else [deg(p) for p in physical]
-        return cls.from_degrees(links, art, phys, failures)  # type: ignore[arg-type]
 
     @property
     def reach(self) -> float:
@@ -260,21 +150,210 @@ class Robot:
 
     def ranges_locked(self, locked: int) -> tuple[JointLimits, JointLimits, JointLimits]:
         """Joint ranges once joint ``locked`` fails: ``A_locked`` for it, ``B_j`` for the rest."""
-        out = [self.healthy_limits(j) for j in (1, 2, 3)]
+        out = [self.healthy_limits(j) for j in JOINTS]
         out[locked - 1] = self.artificial[locked - 1]
         return (out[0], out[1], out[2])
 
+    def design(self) -> Design:
+        """The robot in degrees, as a :class:`Design` (rounded to 10 decimals of a degree).
+
+        Examples
+        --------
+        >>> Robot.from_degrees([1, 2, 1], [(-11, 11), (-100, 100), (0, 360)]).design().artificial
+        ((-11.0, 11.0), (-100.0, 100.0), (0.0, 360.0))
+        """
+
+        def deg(lim: JointLimits) -> Pair:
+            return (round(math.degrees(lim.lower), 10), round(math.degrees(lim.upper), 10))
+
+        return Design(
+            links=self.links,
+            artificial=(deg(self.artificial[0]), deg(self.artificial[1]), deg(self.artificial[2])),
+            physical=_triple(None if b is None else deg(b) for b in self.physical),
+            failures=self.failures,
+        )
+
     def to_degrees(self) -> dict[str, object]:
-        """The robot as plain data in degrees (for JSON, titles and the GUI)."""
+        """The robot as plain data in degrees (for JSON, titles and the GUI).
 
-        def pair(lim: JointLimits | None) -> list[float] | None:
-            if lim is None:
-                return None
-            return [round(math.degrees(lim.lower), 10), round(math.degrees(lim.upper), 10)]
+        The untagged :meth:`Design.to_dict` of :meth:`design`.
+        """
+        return self.design().to_dict(tagged=False)
 
+
+def _triple(values: object) -> tuple:  # type: ignore[type-arg]  # callers annotate the element type
+    out = tuple(values)  # type: ignore[call-overload]  # any iterable
+    if len(out) != N_JOINTS:
+        raise ValueError(f"expected {N_JOINTS} entries (one per joint), got {len(out)}")
+    return out
+
+
+@dataclass(frozen=True)
+class Design:
+    """A planar 3R design in degrees: the record users, files, the GUI and the CLI exchange.
+
+    No range checks happen here (a GUI may hold a design it is still
+    editing); :meth:`to_robot` checks everything, as :func:`ftws.compute`
+    does.
+
+    Attributes
+    ----------
+    links : tuple of 3 float
+        Link lengths ``(l1, l2, l3)``.
+    artificial : tuple of 3 (lo, hi)
+        Artificial limits per joint, in degrees.
+    physical : tuple of 3 ((lo, hi) or None)
+        Physical limits per joint in degrees, ``None`` for a free joint.
+    failures : tuple of int
+        The failure-prone joints, a sorted subset of ``(1, 2, 3)``.
+
+    Examples
+    --------
+    >>> d = Design.from_values([1, 2, 1], [(-11, 11), (-100, 100), (-150, 150)])
+    >>> Design.from_json(d.to_json()) == d, d.to_robot().design() == d
+    (True, True)
+    """
+
+    links: tuple[float, float, float]
+    artificial: tuple[Pair, Pair, Pair]
+    physical: tuple[Pair | None, Pair | None, Pair | None] = (None, None, None)
+    failures: tuple[int, ...] = JOINTS
+
+    @classmethod
+    def from_values(
+        cls,
+        links: Sequence[float],
+        artificial: Sequence[Sequence[float]],
+        physical: Sequence[Sequence[float] | None] | None = None,
+        failures: Sequence[int] = JOINTS,
+    ) -> Design:
+        """Build a design from plain sequences (no range checks; see :meth:`to_robot`).
+
+        Examples
+        --------
+        >>> Design.from_values([1, 1, 1], [(-10, 10)] * 3).physical
+        (None, None, None)
+        """
+        phys = [None] * N_JOINTS if physical is None else list(physical)
+        return cls(
+            links=_triple(float(x) for x in links),
+            artificial=_triple((float(a[0]), float(a[1])) for a in artificial),
+            physical=_triple(None if b is None else (float(b[0]), float(b[1])) for b in phys),
+            failures=tuple(sorted({int(j) for j in failures})),
+        )
+
+    @classmethod
+    def from_dict(cls, data: object, *, error: type[Exception] = ValueError) -> Design:
+        """Read a design from plain data: :meth:`to_dict`'s, or ``Workspace.summary()["robot"]``.
+
+        Checks the structure (keys, entry counts, numbers, ``lo <= hi``, known
+        joints) and raises ``ValueError`` naming the field; ``error`` is
+        raised for a value that is not a number (``ValueError`` by default,
+        as a file reader wants). The engine's checks are :meth:`to_robot`'s.
+
+        Examples
+        --------
+        >>> Design.from_dict({"links": [1, 2, 1], "artificial": [[-1, 1]] * 3}).failures
+        (1, 2, 3)
+        >>> Design.from_dict({"links": [1, 2], "artificial": [[-1, 1]] * 3})
+        Traceback (most recent call last):
+        ...
+        ValueError: links must have 3 entries (one per joint), got 2: [1, 2]
+        """
+        if not isinstance(data, Mapping):
+            raise ValueError(f"a design must be a JSON object, got {type(data).__name__}")
+        fmt = data.get("format", DESIGN_FORMAT)
+        if fmt != DESIGN_FORMAT:
+            raise ValueError(f"format must be {DESIGN_FORMAT!r}, got {fmt!r}")
+        version = data.get("version", DESIGN_VERSION)
+        if version != DESIGN_VERSION:
+            raise ValueError(f"version must be {DESIGN_VERSION}, got {version!r}")
+        for key in ("links", "artificial"):
+            if key not in data:
+                raise ValueError(f"design is missing the key {key!r}")
+        links = [
+            check.number(v, f"links[{k}]", error=error)
+            for k, v in enumerate(check.entries(data["links"], "links"))
+        ]
+        artificial = [
+            check.pair(v, f"artificial[{k}]", unit="degrees", error=error)
+            for k, v in enumerate(check.entries(data["artificial"], "artificial"))
+        ]
+        physical: list[Pair | None] = [None] * N_JOINTS
+        if data.get("physical") is not None:
+            physical = [
+                None if v is None else check.pair(v, f"physical[{k}]", unit="degrees", error=error)
+                for k, v in enumerate(check.entries(data["physical"], "physical"))
+            ]
+        failures_raw = data.get("failures", list(JOINTS))
+        if not isinstance(failures_raw, list | tuple):
+            raise ValueError(f"failures must be a list of joints {JOINTS}, got {failures_raw!r}")
+        return cls.from_values(links, artificial, physical, check.failure_set(failures_raw))
+
+    @classmethod
+    def from_json(cls, text: str | bytes) -> Design:
+        """Parse a saved design file (see :meth:`from_dict`).
+
+        Examples
+        --------
+        >>> Design.from_json("[1, 2")
+        Traceback (most recent call last):
+        ...
+        ValueError: design file is not valid JSON: Expecting ',' delimiter at line 1 column 6
+        """
+        try:
+            data = json.loads(text)
+        except json.JSONDecodeError as err:
+            raise ValueError(
+                f"design file is not valid JSON: {err.msg} at line {err.lineno} column {err.colno}"
+            ) from None
+        return cls.from_dict(data)
+
+    @property
+    def reach(self) -> float:
+        """``l1 + l2 + l3``."""
+        return float(sum(self.links))
+
+    def compute_kwargs(self) -> dict[str, object]:
+        """Keyword arguments for :func:`ftws.compute` (degrees, as it expects)."""
+        physical = None if all(b is None for b in self.physical) else list(self.physical)
         return {
-            "links": list(self.links),
-            "artificial": [pair(a) for a in self.artificial],
-            "physical": [pair(b) for b in self.physical],
-            "failures": list(self.failures),
+            "links": self.links,
+            "artificial": list(self.artificial),
+            "physical": physical,
+            "failures": self.failures,
         }
+
+    def to_robot(self) -> Robot:
+        """The checked :class:`Robot` (radians); ``ValueError`` naming the field when invalid.
+
+        Examples
+        --------
+        >>> Design.from_values([1, 2, 1], [(-11, 11), (100, -100), (0, 0)]).to_robot()
+        Traceback (most recent call last):
+        ...
+        ValueError: artificial[1] (joint 2): lo must be <= hi, got lo=100.0, hi=-100.0
+        """
+        physical = None if all(b is None for b in self.physical) else self.physical
+        return Robot.from_degrees(self.links, self.artificial, physical, self.failures)
+
+    def to_dict(self, *, tagged: bool = True) -> dict[str, object]:
+        """Return the design as plain JSON data, tagged with its format and version.
+
+        ``tagged=False`` leaves the tag out (the ``"robot"`` entry of
+        :meth:`ftws.Workspace.summary`); :meth:`from_dict` reads both.
+        """
+        out: dict[str, object] = (
+            {"format": DESIGN_FORMAT, "version": DESIGN_VERSION} if tagged else {}
+        )
+        out.update(
+            links=list(self.links),
+            artificial=[list(a) for a in self.artificial],
+            physical=[None if b is None else list(b) for b in self.physical],
+            failures=list(self.failures),
+        )
+        return out
+
+    def to_json(self) -> str:
+        """Return the design as an indented JSON document."""
+        return json.dumps(self.to_dict(), indent=2) + "\n"

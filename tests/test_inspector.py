@@ -181,7 +181,7 @@ def test_lock_plane_spans_the_cube():
     assert f.shape == (2, 3) and set(f.ravel().tolist()) == {0, 1, 2, 3}
     with pytest.raises(ValueError, match="joint must be 1, 2 or 3, got 4"):
         lock_plane(4, 0.0)
-    with pytest.raises(ValueError, match="angle must be finite, got nan"):
+    with pytest.raises(ValueError, match="angle must be a finite number, got nan"):
         lock_plane(1, float("nan"))
 
 
@@ -286,7 +286,7 @@ def test_projection_bars_html_errors():
         projection_bars_html(art, [[], [], []], [[], [], []], (4,))
     with pytest.raises(ValueError, match="covered_deg must have 3 entries"):
         projection_bars_html(art, [[], []], [[], [], []], (1,))
-    with pytest.raises(ValueError, match=r"uncovered_deg\[0\] lo must be finite"):
+    with pytest.raises(ValueError, match=r"uncovered_deg\[0\] lo must be a finite number"):
         projection_bars_html(art, [[], [], []], [[(math.nan, 1.0)], [], []], (1,))
 
 
@@ -450,9 +450,9 @@ def test_what_if_errors():
         what_if(robot, (1.0, 0.0), 0, 0.0, [0, 0, 0])
     with pytest.raises(ValueError, match="joint must be 1, 2 or 3, got True"):
         what_if(robot, (1.0, 0.0), True, 0.0, [0, 0, 0])
-    with pytest.raises(ValueError, match="lock must be finite, got nan"):
+    with pytest.raises(ValueError, match="lock must be a finite number, got nan"):
         what_if(robot, (1.0, 0.0), 1, float("nan"), [0, 0, 0])
-    with pytest.raises(ValueError, match="lock must be finite, got inf"):
+    with pytest.raises(ValueError, match="lock must be a finite number, got inf"):
         what_if(robot, (1.0, 0.0), 1, math.inf, [0, 0, 0])
     with pytest.raises(ValueError, match=r"point must be finite"):
         what_if(robot, (math.nan, 0.0), 1, 0.0, [0, 0, 0])

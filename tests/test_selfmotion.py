@@ -486,8 +486,8 @@ def test_projection_of_an_open_piece_across_pi():
     [
         ({"links": (1.0, 0.0, 1.0)}, r"links\[1\] \(l2\) must be positive"),
         ({"links": (1.0, 1.0, -2.0)}, r"links\[2\] \(l3\) must be positive"),
-        ({"links": (float("nan"), 1.0, 1.0)}, r"links\[0\] \(l1\) must be positive and finite"),
-        ({"links": (1.0, 2.0)}, r"links must have shape \(3,\)"),
+        ({"links": (float("nan"), 1.0, 1.0)}, r"links\[0\] \(l1\) must be a finite number"),
+        ({"links": (1.0, 2.0)}, r"links must have 3 entries \(one per joint\)"),
         ({"point": (float("nan"), 0.0)}, r"point must be finite"),
         ({"point": (1.0, 2.0, 3.0)}, r"point must have shape \(2,\)"),
         ({"point": [[1.0, 2.0]]}, r"point must have shape \(2,\)"),
@@ -499,7 +499,7 @@ def test_projection_of_an_open_piece_across_pi():
         ({"samples": 3}, r"samples must be >= 16"),
         ({"max_step": 0.0}, r"max_step must be positive"),
         ({"max_step": 4.0}, r"max_step must be positive and below 3.14"),
-        ({"max_step": math.inf}, r"max_step must be finite"),
+        ({"max_step": math.inf}, r"max_step must be a finite number"),
     ],
 )
 def test_preimage_rejects_bad_input(kwargs, match):
@@ -515,7 +515,7 @@ def test_preimage_rejects_bad_input(kwargs, match):
         ({"q0": (0.0, math.nan, 0.0)}, r"q0 must be finite"),
         ({"q0": (0.0, 0.0)}, r"q0 must have shape \(3,\)"),
         ({"step": 0.0}, r"step must be positive"),
-        ({"step": math.nan}, r"step must be finite"),
+        ({"step": math.nan}, r"step must be a finite number"),
         ({"max_steps": 0}, r"max_steps must be >= 1"),
         ({"singular_tol": -1.0}, r"singular_tol must be >= 0"),
     ],

@@ -9,7 +9,7 @@
 from .arrangement import Arc, ParamCurve, Piece
 from .boundaries import candidates, candidates_w0, candidates_wi
 from .design import OptimizeResult, SweepRow, optimize, sweep, sweep_figure, sweep_values
-from .inspector import WhatIf, what_if
+from .whatif import WhatIf, what_if
 from .kinematics import forward_kinematics, ik_2r, jacobian, joint_positions, null_vector
 from .membership import in_w0, in_wi, region_contains
 from .regions import BoundaryPiece, Region

@@ -26,9 +26,10 @@ from collections.abc import Sequence
 import numpy as np
 import numpy.typing as npt
 
+from . import validation as check
 from .angles import in_interval, interval_offset
 from .kinematics import ik_2r
-from .names import check_region_name
+from .names import FAILURE_TOLERANT, PRE_FAILURE, check_region_name, locked_joint
 from .robot import JointLimits, Robot
 from .tolerances import GOLDEN
 
@@ -250,13 +251,13 @@ def lock_angle_report(
     [False, True, False]
     """
     check_region_name(region)
-    if region == "WF":
+    if region == FAILURE_TOLERANT:
         raise ValueError("lock_angle_report takes W0, W1, W2 or W3, got 'WF'")
     pts = np.asarray(point, dtype=float).reshape(1, 2)
-    if region == "W0":
+    if region == PRE_FAILURE:
         held, ranges = 1, robot.artificial
     else:
-        held = int(region[1])
+        held = locked_joint(region)
         ranges = robot.ranges_locked(held)
     interval = robot.artificial[held - 1]
     lo, hi, valid, ok = _subintervals(robot.links, pts, held, interval, ranges)
@@ -321,8 +322,7 @@ def in_wi(robot: Robot, joint: int, points: npt.ArrayLike) -> BoolArray:
     >>> in_wi(robot, 3, [[2.0, 0.0], [3.5, 0.0]]).tolist()  # W3 is a thin annulus
     [True, False]
     """
-    if joint not in (1, 2, 3):
-        raise ValueError(f"joint must be 1, 2 or 3, got {joint!r}")
+    joint = check.joint(joint)
     ranges = robot.ranges_locked(joint)
     return _quantified(robot.links, points, joint, robot.artificial[joint - 1], ranges, every=True)
 
@@ -340,10 +340,10 @@ def region_contains(robot: Robot, name: str, points: npt.ArrayLike) -> BoolArray
     """
     check_region_name(name)
     pts = np.asarray(points, dtype=float).reshape(-1, 2)
-    if name == "W0":
+    if name == PRE_FAILURE:
         return in_w0(robot, pts)
-    if name != "WF":
-        return in_wi(robot, int(name[1]), pts)
+    if name != FAILURE_TOLERANT:
+        return in_wi(robot, locked_joint(name), pts)
     result = in_w0(robot, pts)
     for joint in robot.failures:
         idx = np.flatnonzero(result)

@@ -2,8 +2,8 @@
 
 For a planar 3R arm the pre-image of a point ``x`` is a union of closed curves
 on the joint torus (one or two of them for a point that is not on a singular
-circle). :func:`preimage` computes them in closed form; :func:`trace_null_vector`
-follows one of them by integrating the canonical null vector, the paper's
+circle). :func:`preimage` computes them in closed form; :func:`~ftws.nulltrace.trace_null_vector`
+(in :mod:`ftws.nulltrace`) follows one of them by integrating the canonical null vector, the paper's
 method, and serves as an independent check.
 
 The closed form
@@ -62,15 +62,30 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, replace
-from typing import cast
 
 import numpy as np
 import numpy.typing as npt
 
-from .angles import in_interval, wrap_angle
+from . import validation as check
+from .angles import JointLimits, in_interval, wrap_angle
 from .kinematics import forward_kinematics, ik_2r
-from .robot import JointLimits
-from .tolerances import ANGLE_TOL, DEGENERATE_TOL, TWO_PI
+
+# The null-vector trace (the paper's method, an independent check of preimage)
+# lives in its own module; its names stay importable from here.
+from .nulltrace import TRACE_STATUSES, NullTrace, trace_null_vector
+from .tolerances import (
+    ANGLE_TOL,
+    COS_SLACK,
+    DEGENERATE_TOL,
+    PARAM_ULPS,
+    PIN_FK_TOL,
+    PIN_TOL,
+    PREIMAGE_MAX_BISECT,
+    PREIMAGE_MAX_REFINE,
+    PREIMAGE_MAX_SPLIT,
+    PREIMAGE_MIN_SAMPLES,
+    TWO_PI,
+)
 
 __all__ = [
     "SelfMotionManifold",
@@ -82,45 +97,6 @@ __all__ = [
 
 Array = npt.NDArray[np.float64]
 LimitEntry = JointLimits | Sequence[float] | None
-
-#: Outcomes of :func:`trace_null_vector`.
-TRACE_STATUSES = ("closed", "singular", "max_steps")
-
-# Rounds of sample refinement; each splits an over-long gap into up to
-# _MAX_SPLIT parts, and gaps narrower than a few ulps of the parameter stop.
-_MAX_REFINE = 64
-_MAX_SPLIT = 16
-# A sample within this angle (radians) of a physical limit of joint 2 or 3 is
-# replaced by the exact crossing configuration when that one also reaches x
-# within _PIN_FK_TOL * reach (so the sample was the inserted crossing).
-_PIN_TOL = 1e-6
-_PIN_FK_TOL = 1e-13
-# Bisection steps that locate a cut end between two samples (to rounding).
-_MAX_BISECT = 64
-# Smallest sample count per curve.
-_MIN_SAMPLES = 16
-# Newton correction of the null-vector trace: iterations and residual
-# (relative to reach).
-_NEWTON_ITERS = 12
-_NEWTON_TOL = 1e-13
-# A trace step is retried with half the length when the unit null vector
-# turns by more than this angle (radians) within the step.
-_MAX_TURN = 0.5
-# ... down to this fraction of the requested step; below it is a singularity.
-_MIN_STEP_FRACTION = 1e-6
-
-
-def _readonly(values: npt.ArrayLike) -> Array:
-    arr = np.array(values, dtype=float)
-    arr.flags.writeable = False
-    return arr
-
-
-def _check_q_rows(q: Array, owner: str) -> None:
-    if q.ndim != 2 or q.shape[1] != 3 or q.shape[0] < 1:
-        raise ValueError(f"{owner}.q must have shape (N, 3) with N >= 1, got shape {q.shape}")
-    if not np.all(np.isfinite(q)):
-        raise ValueError(f"{owner}.q must be finite, got non-finite values")
 
 
 @dataclass(frozen=True, eq=False)
@@ -151,9 +127,7 @@ class SelfMotionManifold:
     closed: bool
 
     def __post_init__(self) -> None:
-        q = _readonly(self.q)
-        _check_q_rows(q, "SelfMotionManifold")
-        object.__setattr__(self, "q", q)
+        object.__setattr__(self, "q", check.configuration_rows(self.q, "SelfMotionManifold.q"))
         object.__setattr__(self, "closed", bool(self.closed))
 
     @property
@@ -192,9 +166,7 @@ class SelfMotionManifold:
         ...
         ValueError: joint must be 1, 2 or 3, got 4
         """
-        if isinstance(joint, bool) or joint not in (1, 2, 3):
-            raise ValueError(f"joint must be 1, 2 or 3, got {joint!r}")
-        values = self.q[:, joint - 1]
+        values = self.q[:, check.joint(joint) - 1]
         if self.closed and abs(values[-1] - values[0]) > math.pi:
             return JointLimits.full()
         lo, hi = float(values.min()), float(values.max())
@@ -202,141 +174,6 @@ class SelfMotionManifold:
             return JointLimits.full()
         start = float(wrap_angle(lo))
         return JointLimits(start, start + (hi - lo))
-
-
-@dataclass(frozen=True, eq=False)
-class NullTrace:
-    """The result of :func:`trace_null_vector`.
-
-    Attributes
-    ----------
-    q : ndarray, shape (N, 3)
-        The traced configurations in radians, unwrapped, starting at ``q0``;
-        read-only. When ``status == "closed"`` the last row is ``q0`` shifted by
-        whole turns.
-    status : str
-        ``"closed"`` (returned to ``q0``), ``"singular"`` (stopped where the null
-        vector vanishes, ``|nJ| < singular_tol * reach**2``) or ``"max_steps"``.
-
-    Examples
-    --------
-    >>> NullTrace(np.zeros((1, 3)), "singular").closed
-    False
-    """
-
-    q: Array
-    status: str
-
-    def __post_init__(self) -> None:
-        q = _readonly(self.q)
-        _check_q_rows(q, "NullTrace")
-        if self.status not in TRACE_STATUSES:
-            raise ValueError(
-                f"NullTrace.status must be one of {', '.join(TRACE_STATUSES)}, got {self.status!r}"
-            )
-        object.__setattr__(self, "q", q)
-
-    @property
-    def closed(self) -> bool:
-        """Whether the trace returned to its start."""
-        return self.status == "closed"
-
-
-# --------------------------------------------------------------------------- validation
-
-
-def _check_links(links: object) -> tuple[float, float, float]:
-    if isinstance(links, (str, bytes)):
-        raise TypeError(f"links must be a sequence of 3 numbers, got {links!r}")
-    try:
-        arr = np.asarray(links, dtype=float)
-    except (TypeError, ValueError):
-        raise TypeError(f"links must be a sequence of 3 numbers, got {links!r}") from None
-    if arr.shape != (3,):
-        raise ValueError(f"links must have shape (3,), got shape {arr.shape}: {links!r}")
-    for k, value in enumerate(arr.tolist()):
-        if not math.isfinite(value) or value <= 0.0:
-            raise ValueError(f"links[{k}] (l{k + 1}) must be positive and finite, got {value!r}")
-    return float(arr[0]), float(arr[1]), float(arr[2])
-
-
-def _check_vector(value: object, name: str, size: int) -> Array:
-    if isinstance(value, (str, bytes)):
-        raise TypeError(f"{name} must be an array of {size} numbers, got {value!r}")
-    try:
-        arr = np.array(value, dtype=float)
-    except (TypeError, ValueError):
-        raise TypeError(f"{name} must be an array of {size} numbers, got {value!r}") from None
-    if arr.shape != (size,):
-        raise ValueError(f"{name} must have shape ({size},), got shape {arr.shape}: {value!r}")
-    if not np.all(np.isfinite(arr)):
-        raise ValueError(f"{name} must be finite, got {arr.tolist()!r}")
-    return arr
-
-
-def _check_float(value: object, name: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise TypeError(f"{name} must be a number, got {value!r}")
-    out = float(value)
-    if not math.isfinite(out):
-        raise ValueError(f"{name} must be finite, got {out!r}")
-    return out
-
-
-def _check_physical(physical: object) -> tuple[JointLimits | None, ...]:
-    if physical is None:
-        return (None, None, None)
-    if (
-        isinstance(physical, (str, bytes))
-        or not hasattr(physical, "__len__")
-        or len(cast("Sequence[object]", physical)) != 3
-    ):
-        raise ValueError(
-            "physical must be None or a sequence of 3 entries (None or a pair (lo, hi) "
-            f"in radians), got {physical!r}"
-        )
-    out: list[JointLimits | None] = []
-    for k, entry in enumerate(cast("Sequence[object]", physical)):
-        name = f"physical[{k}] (joint {k + 1})"
-        if entry is None:
-            out.append(None)
-            continue
-        if isinstance(entry, JointLimits):
-            lo_raw, hi_raw = entry.lower, entry.upper
-        else:
-            pair = cast("Sequence[object]", entry)
-            if isinstance(entry, (str, bytes)) or not hasattr(entry, "__len__") or len(pair) != 2:
-                raise ValueError(
-                    f"{name} must be None or a pair (lo, hi) in radians, got {entry!r}"
-                )
-            lo_raw, hi_raw = pair[0], pair[1]
-        lo = _check_float(lo_raw, f"{name} lo")
-        hi = _check_float(hi_raw, f"{name} hi")
-        if lo > hi:
-            raise ValueError(f"{name}: lo must be <= hi, got lo={lo!r}, hi={hi!r}")
-        if hi - lo > TWO_PI + ANGLE_TOL:
-            raise ValueError(
-                f"{name}: a joint range spans at most 2 pi radians, got lo={lo!r}, hi={hi!r} "
-                f"(span {hi - lo!r})"
-            )
-        lim = JointLimits(lo, hi)
-        out.append(None if lim.is_full else lim)
-    return tuple(out)
-
-
-def _check_samples(samples: object) -> int:
-    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)):
-        raise TypeError(f"samples must be an integer, got {samples!r}")
-    if samples < _MIN_SAMPLES:
-        raise ValueError(f"samples must be >= {_MIN_SAMPLES}, got {samples!r}")
-    return int(samples)
-
-
-def _check_positive(value: object, name: str, upper: float = math.inf) -> float:
-    out = _check_float(value, name)
-    if not 0.0 < out < upper:
-        raise ValueError(f"{name} must be positive and below {upper:g}, got {out!r}")
-    return out
 
 
 # --------------------------------------------------------------------------- closed form
@@ -372,7 +209,7 @@ def _law_angle(r: float, a: float, side: float) -> float:
 
 def _cos_solutions(shift: float, c: float) -> list[float]:
     """Solutions ``theta`` of ``cos(theta - shift) = c`` (a double root once)."""
-    if not math.isfinite(c) or abs(c) > 1.0 + 1e-12:
+    if not math.isfinite(c) or abs(c) > 1.0 + COS_SLACK:
         return []
     d = math.acos(max(-1.0, min(1.0, c)))
     return [shift + d, shift - d]
@@ -499,7 +336,7 @@ def _pin_crossings(
         if lim is None:
             continue
         for b in (lim.lower, lim.upper):
-            rows = np.flatnonzero(np.abs(wrap_angle(out[:, j] - b)) <= _PIN_TOL)
+            rows = np.flatnonzero(np.abs(wrap_angle(out[:, j] - b)) <= PIN_TOL)
             if rows.size == 0:
                 continue
             theta = out[rows, 0]
@@ -514,13 +351,13 @@ def _pin_crossings(
                 q3 = np.arctan2(py, px) - theta - b
                 pinned = np.stack([theta, np.full_like(theta, b), q3], axis=-1)
             err = np.max(np.abs(forward_kinematics((l1, l2, l3), pinned) - x), axis=-1)
-            near = np.linalg.norm(wrap_angle(pinned - out[rows]), axis=-1) <= _PIN_TOL
+            near = np.linalg.norm(wrap_angle(pinned - out[rows]), axis=-1) <= PIN_TOL
             side_old = np.sign(np.sin(out[rows, 2]))
             same = (side_old == 0.0) | (np.sign(np.sin(pinned[:, 2])) == side_old)
             # Near a stretched or folded chain two crossings can lie within
             # rounding of each other; never trade one limit for another.
             inside = _inside(pinned, limits)
-            keep = (err <= _PIN_FK_TOL * reach) & near & same & inside
+            keep = (err <= PIN_FK_TOL * reach) & near & same & inside
             out[rows[keep]] = pinned[keep]
     return out
 
@@ -733,14 +570,14 @@ def _sample(curve: _Curve, samples: int, max_step: float) -> tuple[Array, Array]
     mids = 0.5 * (knots[:-1] + knots[1:])  # a sample between any two special points
     t = np.unique(np.concatenate([np.linspace(t0, t1, samples), knots, mids]))
     q = curve.evaluate(t)
-    for _ in range(_MAX_REFINE):
+    for _ in range(PREIMAGE_MAX_REFINE):
         gap = np.linalg.norm(wrap_angle(np.diff(q, axis=0)), axis=1)
         dt = np.diff(t)
         ulp = np.spacing(np.maximum(np.abs(t[:-1]), np.abs(t[1:])))
-        bad = np.flatnonzero((gap > max_step) & (dt > 8.0 * ulp))
+        bad = np.flatnonzero((gap > max_step) & (dt > PARAM_ULPS * ulp))
         if bad.size == 0:
             break
-        parts = np.minimum(np.ceil(gap[bad] / max_step), _MAX_SPLIT).astype(int)
+        parts = np.minimum(np.ceil(gap[bad] / max_step), PREIMAGE_MAX_SPLIT).astype(int)
         extra = [t[i] + dt[i] * np.arange(1, k) / k for i, k in zip(bad, parts, strict=True)]
         t = np.unique(np.concatenate([t, *extra]))
         q = curve.evaluate(t)
@@ -765,7 +602,7 @@ def _last_inside(
     configuration, or not computed, as for the degenerate fold curves).
     """
     t_in, t_out = t_in.copy(), t_out.copy()
-    for _ in range(_MAX_BISECT):
+    for _ in range(PREIMAGE_MAX_BISECT):
         mid = 0.5 * (t_in + t_out)
         moving = (mid != t_in) & (mid != t_out)
         if not moving.any():
@@ -869,218 +706,16 @@ def preimage(
     ...
     ValueError: point must be finite, got [nan, 0.0]
     """
-    lengths = _check_links(links)
-    x = _check_vector(point, "point", 2)
-    limits = _check_physical(physical)
-    n = _check_samples(samples)
+    lengths = check.link_lengths(links)
+    x = check.vector(point, "point", 2)
+    limits = check.physical_limits(physical)
+    n = check.integer(samples, "samples", least=PREIMAGE_MIN_SAMPLES)
     if max_step is None:
         step = 2.0 * TWO_PI / (n - 1)
     else:
-        step = _check_positive(max_step, "max_step", math.pi)
+        step = check.positive(max_step, "max_step", upper=math.pi)
     out: list[SelfMotionManifold] = []
     for curve in _curves(lengths, x, limits):
         t, q = _sample(curve, n, step)
         out += _restrict(curve, t, q, limits)
     return out
-
-
-# --------------------------------------------------------------------------- null-vector trace
-
-_Q = tuple[float, float, float]
-
-
-def _fk_scalar(links: _Q, q: _Q) -> tuple[float, float]:
-    l1, l2, l3 = links
-    a1 = q[0]
-    a2 = a1 + q[1]
-    a3 = a2 + q[2]
-    return (
-        l1 * math.cos(a1) + l2 * math.cos(a2) + l3 * math.cos(a3),
-        l1 * math.sin(a1) + l2 * math.sin(a2) + l3 * math.sin(a3),
-    )
-
-
-def _unit_null(links: _Q, q: _Q, tol: float) -> _Q | None:
-    """``nJ / |nJ|`` (the paper's eq. 10), ``None`` where ``|nJ| < tol``."""
-    l1, l2, l3 = links
-    s2, s3, s23 = math.sin(q[1]), math.sin(q[2]), math.sin(q[1] + q[2])
-    n1 = l2 * l3 * s3
-    n2 = -l2 * l3 * s3 - l1 * l3 * s23
-    n3 = l1 * l2 * s2 + l1 * l3 * s23
-    norm = math.sqrt(n1 * n1 + n2 * n2 + n3 * n3)
-    if norm < tol:
-        return None
-    return (n1 / norm, n2 / norm, n3 / norm)
-
-
-def _newton(links: _Q, q: _Q, target: tuple[float, float], tol: float, sing: float) -> _Q | None:
-    """Move ``q`` back onto ``f(q) = target`` with pseudo-inverse Newton steps."""
-    l1, l2, l3 = links
-    for _ in range(_NEWTON_ITERS):
-        fx, fy = _fk_scalar(links, q)
-        ex, ey = fx - target[0], fy - target[1]
-        if math.hypot(ex, ey) <= tol:
-            return q
-        a1 = q[0]
-        a2 = a1 + q[1]
-        a3 = a2 + q[2]
-        s = (l1 * math.sin(a1), l2 * math.sin(a2), l3 * math.sin(a3))
-        c = (l1 * math.cos(a1), l2 * math.cos(a2), l3 * math.cos(a3))
-        jx = (-(s[0] + s[1] + s[2]), -(s[1] + s[2]), -s[2])
-        jy = (c[0] + c[1] + c[2], c[1] + c[2], c[2])
-        a = jx[0] ** 2 + jx[1] ** 2 + jx[2] ** 2
-        b = jx[0] * jy[0] + jx[1] * jy[1] + jx[2] * jy[2]
-        d = jy[0] ** 2 + jy[1] ** 2 + jy[2] ** 2
-        det = a * d - b * b  # = |nJ|^2 (Cauchy-Binet)
-        if det < sing * sing:
-            return None
-        w0 = (d * ex - b * ey) / det
-        w1 = (a * ey - b * ex) / det
-        q = (
-            q[0] - jx[0] * w0 - jy[0] * w1,
-            q[1] - jx[1] * w0 - jy[1] * w1,
-            q[2] - jx[2] * w0 - jy[2] * w1,
-        )
-    fx, fy = _fk_scalar(links, q)
-    return q if math.hypot(fx - target[0], fy - target[1]) <= tol else None
-
-
-def _rk4(links: _Q, q: _Q, h: float, sing: float) -> tuple[_Q, _Q, _Q] | None:
-    """One RK4 step of ``dq/ds = nJ/|nJ|``: the new point, the first and last slopes."""
-
-    def at(k: _Q, f: float) -> _Q:
-        return (q[0] + f * k[0], q[1] + f * k[1], q[2] + f * k[2])
-
-    k1 = _unit_null(links, q, sing)
-    if k1 is None:
-        return None
-    k2 = _unit_null(links, at(k1, h / 2.0), sing)
-    if k2 is None:
-        return None
-    k3 = _unit_null(links, at(k2, h / 2.0), sing)
-    if k3 is None:
-        return None
-    k4 = _unit_null(links, at(k3, h), sing)
-    if k4 is None:
-        return None
-    new = tuple(q[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]) for i in range(3))
-    return (new[0], new[1], new[2]), k1, k4
-
-
-def _segment_distance(q0: _Q, a: _Q, b: _Q) -> tuple[float, float]:
-    """Distance on the torus from ``q0`` to the short segment ``a -> b``, and where.
-
-    Returns the distance and the segment parameter in ``[0, 1]`` of the
-    closest point.
-    """
-    rel = [float(wrap_angle(a[i] - q0[i])) for i in range(3)]
-    seg = [b[i] - a[i] for i in range(3)]
-    den = sum(v * v for v in seg)
-    dot = sum(r * s for r, s in zip(rel, seg, strict=True))
-    tau = 0.0 if den == 0.0 else max(0.0, min(1.0, -dot / den))
-    dist = math.sqrt(sum((r + tau * s) ** 2 for r, s in zip(rel, seg, strict=True)))
-    return dist, tau
-
-
-def trace_null_vector(
-    links: Sequence[float],
-    q0: npt.ArrayLike,
-    *,
-    step: float = 0.01,
-    max_steps: int = 20000,
-    singular_tol: float = 1e-8,
-) -> NullTrace:
-    """Follow the self-motion manifold through ``q0`` along the canonical null vector.
-
-    Integrates ``dq/ds = nJ(q) / |nJ(q)|`` (arc length ``s`` in joint space)
-    with fixed-step RK4, corrects each step back onto ``f(q) = f(q0)`` with
-    Newton steps through the Jacobian pseudo-inverse, and stops when the path
-    returns to ``q0`` (modulo whole turns), at a singularity, or after
-    ``max_steps`` steps. A step is retried with half the length where the null
-    vector turns quickly; ever shorter steps signal a singularity.
-
-    Parameters
-    ----------
-    links : sequence of 3 floats
-        Link lengths, positive.
-    q0 : array_like, shape (3,)
-        Start configuration in radians.
-    step : float, optional
-        Step length in radians of joint space, in ``(0, pi)``.
-    max_steps : int, optional
-        Largest number of accepted steps.
-    singular_tol : float, optional
-        The trace stops when ``|nJ| < singular_tol * reach**2``.
-
-    Returns
-    -------
-    NullTrace
-        The configurations and the status ``"closed"``, ``"singular"`` or
-        ``"max_steps"``.
-
-    Raises
-    ------
-    ValueError
-        For non-finite numbers, a wrong shape, non-positive links or a step
-        outside ``(0, pi)``.
-
-    Examples
-    --------
-    >>> trace_null_vector([1, 2, 1], [0.0, 0.0, 0.0]).status  # stretched: nJ = 0
-    'singular'
-    >>> t = trace_null_vector([1, 2, 1], [0.1, 1.0, 1.0], step=0.05)
-    >>> t.status, bool(np.allclose(wrap_angle(t.q[-1] - t.q[0]), 0.0))
-    ('closed', True)
-    """
-    lengths = _check_links(links)
-    start = _check_vector(q0, "q0", 3)
-    h_max = _check_positive(step, "step", math.pi)
-    if isinstance(max_steps, bool) or not isinstance(max_steps, (int, np.integer)):
-        raise TypeError(f"max_steps must be an integer, got {max_steps!r}")
-    if max_steps < 1:
-        raise ValueError(f"max_steps must be >= 1, got {max_steps!r}")
-    sing_rel = _check_float(singular_tol, "singular_tol")
-    if sing_rel < 0.0:
-        raise ValueError(f"singular_tol must be >= 0, got {sing_rel!r}")
-    reach = sum(lengths)
-    sing = sing_rel * reach * reach
-    newton_tol = _NEWTON_TOL * reach
-    q_start: _Q = (float(start[0]), float(start[1]), float(start[2]))
-    target = _fk_scalar(lengths, q_start)
-    points: list[_Q] = [q_start]
-    if _unit_null(lengths, q_start, sing) is None:
-        return NullTrace(np.array(points), "singular")
-    status = "max_steps"
-    h = h_max
-    left = False
-    min_turn = math.cos(_MAX_TURN)
-    while len(points) <= max_steps:
-        q = points[-1]
-        result = _rk4(lengths, q, h, sing)
-        new = None
-        if result is not None:
-            guess, k1, k4 = result
-            if sum(k1[i] * k4[i] for i in range(3)) >= min_turn:
-                new = _newton(lengths, guess, target, newton_tol, sing)
-        if new is None:
-            h /= 2.0
-            if h < _MIN_STEP_FRACTION * h_max:
-                status = "singular"
-                break
-            continue
-        h = min(h_max, 2.0 * h)
-        if left:
-            dist, tau = _segment_distance(q_start, q, new)
-            if dist < 0.5 * h_max:
-                if tau >= 1.0:  # q0 lies just beyond the new point: keep it
-                    points.append(new)
-                last = points[-1]
-                shift = [float(wrap_angle(q_start[i] - last[i])) for i in range(3)]
-                points.append((last[0] + shift[0], last[1] + shift[1], last[2] + shift[2]))
-                status = "closed"
-                break
-        points.append(new)
-        if not left:
-            off = [float(wrap_angle(new[i] - q_start[i])) for i in range(3)]
-            left = math.sqrt(sum(v * v for v in off)) > h_max
-    return NullTrace(np.array(points), status)

@@ -39,6 +39,7 @@ from .tolerances import ANGLE_TOL, FULL_CIRCLE_SLACK_DEG, TWO_PI
 __all__ = [
     "check_region_name",
     "configuration",
+    "configuration_rows",
     "entries",
     "failure_set",
     "integer",
@@ -291,6 +292,27 @@ def vector(value: object, field: str, size: int) -> Array:
 def configuration(value: object, field: str = "q") -> Array:
     """A configuration: :func:`vector` of one angle (radians) per joint."""
     return vector(value, field, N_JOINTS)
+
+
+def configuration_rows(value: object, field: str) -> Array:
+    """A read-only float array of ``N >= 1`` finite configurations, shape ``(N, n_joints)``.
+
+    Examples
+    --------
+    >>> configuration_rows(np.zeros((0, 3)), "SelfMotionManifold.q")
+    Traceback (most recent call last):
+    ...
+    ValueError: SelfMotionManifold.q must have shape (N, 3) with N >= 1, got shape (0, 3)
+    """
+    q = np.array(value, dtype=float)
+    if q.ndim != 2 or q.shape[1] != N_JOINTS or q.shape[0] < 1:
+        raise ValueError(
+            f"{field} must have shape (N, {N_JOINTS}) with N >= 1, got shape {q.shape}"
+        )
+    if not np.all(np.isfinite(q)):
+        raise ValueError(f"{field} must be finite, got non-finite values")
+    q.flags.writeable = False
+    return q
 
 
 def points(value: object, field: str = "points") -> Array:

@@ -9,12 +9,12 @@
 from .arrangement import Arc, ParamCurve, Piece
 from .boundaries import candidates, candidates_w0, candidates_wi
 from .design import OptimizeResult, SweepRow, optimize, sweep, sweep_figure, sweep_values
-from .whatif import WhatIf, what_if
 from .kinematics import forward_kinematics, ik_2r, jacobian, joint_positions, null_vector
 from .membership import in_w0, in_wi, region_contains
 from .regions import BoundaryPiece, Region
 from .robot import REGION_NAMES, JointLimits, Robot
 from .selfmotion import NullTrace, SelfMotionManifold, preimage, trace_null_vector
+from .whatif import WhatIf, what_if
 from .workspace import Verdict, Workspace, compute, compute_robot
 
 __all__ = [

@@ -200,10 +200,10 @@ def test_plot_workspace_candidates_add_lines(paper_ws: ftws.Workspace) -> None:
     ("kwargs", "match"),
     [
         ({"layers": ("W5",)}, r"layers: unknown region 'W5'; valid regions are W0, W1"),
-        ({"arm_q": [0.0, 1.0]}, r"arm_q must be 3 finite joint angles in radians"),
-        ({"arm_q": [0.0, np.nan, 0.0]}, r"arm_q must be 3 finite"),
-        ({"marker": (1.0,)}, r"marker must be a finite point \(x, y\)"),
-        ({"marker": (1.0, np.inf)}, r"marker must be a finite point"),
+        ({"arm_q": [0.0, 1.0]}, r"arm_q must have shape \(3,\)"),
+        ({"arm_q": [0.0, np.nan, 0.0]}, r"arm_q must be finite"),
+        ({"marker": (1.0,)}, r"marker must have shape \(2,\)"),
+        ({"marker": (1.0, np.inf)}, r"marker must be finite"),
     ],
 )
 def test_plot_workspace_rejects_bad_arguments(

@@ -8,18 +8,20 @@
 
 from .arrangement import Arc, ParamCurve, Piece
 from .boundaries import candidates, candidates_w0, candidates_wi
-from .design import OptimizeResult, SweepRow, optimize, sweep, sweep_figure, sweep_values
 from .kinematics import forward_kinematics, ik_2r, jacobian, joint_positions, null_vector
 from .membership import in_w0, in_wi, region_contains
+from .optimizer import OptimizeResult, optimize
 from .regions import BoundaryPiece, Region
-from .robot import REGION_NAMES, JointLimits, Robot
+from .robot import REGION_NAMES, Design, JointLimits, Robot
 from .selfmotion import NullTrace, SelfMotionManifold, preimage, trace_null_vector
+from .sweeps import SweepParameter, SweepRow, sweep, sweep_figure, sweep_values
 from .whatif import WhatIf, what_if
 from .workspace import Verdict, Workspace, compute, compute_robot
 
 __all__ = [
     "Arc",
     "BoundaryPiece",
+    "Design",
     "OptimizeResult",
     "SweepRow",
     "Verdict",
@@ -32,6 +34,7 @@ __all__ = [
     "Region",
     "Robot",
     "SelfMotionManifold",
+    "SweepParameter",
     "Workspace",
     "candidates",
     "candidates_w0",

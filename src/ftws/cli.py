@@ -37,7 +37,8 @@ from .design import (
     sweep_values,
 )
 from .export import figure_bytes, title_from_robot
-from .robot import N_JOINTS, REGION_NAMES
+from .names import JOINTS, N_JOINTS, REGION_NAMES
+from .robot import Design
 from .workspace import Workspace, compute
 
 __all__ = ["ProgressBar", "main", "physical_from_tokens"]
@@ -170,7 +171,7 @@ def _add_robot_arguments(parser: argparse.ArgumentParser, *, artificial: bool) -
         "--failures",
         nargs="+",
         type=int,
-        default=[1, 2, 3],
+        default=list(JOINTS),
         metavar="JOINT",
         help="joints that may fail, from 1 2 3 (default: 1 2 3)",
     )
@@ -190,10 +191,11 @@ def _add_compute_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _run_compute(args: argparse.Namespace) -> int:
-    links = args.links
     artificial = [args.artificial[2 * k : 2 * k + 2] for k in range(N_JOINTS)]
-    physical = physical_from_tokens(args.physical)
-    ws = compute(links, artificial, physical, args.failures)
+    design = Design.from_values(
+        args.links, artificial, physical_from_tokens(args.physical), args.failures
+    )
+    ws = compute(**design.compute_kwargs())  # type: ignore[arg-type]  # its own keywords
 
     written: list[str] = []
     for fmt, target in (("png", args.png), ("svg", args.svg)):
@@ -273,7 +275,7 @@ def _fixed_from_tokens(groups: Sequence[Sequence[float]] | None, option: str) ->
     """``[[1, -10, 10], ...]`` from ``--fix 1 -10 10`` -> ``{1: (-10.0, 10.0)}``."""
     out: dict[int, tuple[float, float]] = {}
     for joint, lo, hi in groups or ():
-        if joint not in (1.0, 2.0, 3.0):
+        if joint not in JOINTS:
             raise ValueError(f"{option}: joint must be 1, 2 or 3, got {joint:g}")
         if int(joint) in out:
             raise ValueError(f"{option}: joint {int(joint)} is given twice")
@@ -392,7 +394,7 @@ def _run_optimize(args: argparse.Namespace) -> int:
         )
     lines = [
         f"best WF area {result.area:.6f} in {result.components} piece(s){status}",
-        f"  links = [{', '.join(f'{v:g}' for v in result.links)}]",
+        f"  links = [{', '.join(f'{v:g}' for v in result.design.links)}]",
         *_format_limits(result),
         f"{result.evaluations} evaluations in {result.seconds:.1f} s (seed {args.seed})",
         "",

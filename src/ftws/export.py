@@ -22,9 +22,11 @@ import numpy.typing as npt
 import shapely
 from shapely.geometry.polygon import orient
 
+from . import validation as check
 from .kinematics import joint_positions
+from .names import REGION_NAMES
 from .palette import CANDIDATE_COLOR, REGION_COLORS, REGION_LABELS
-from .robot import N_JOINTS, REGION_NAMES, JointLimits, Robot
+from .robot import JointLimits, Robot
 from .workspace import Workspace
 
 if TYPE_CHECKING:
@@ -160,18 +162,13 @@ def _check_layers(layers: Sequence[str]) -> tuple[str, ...]:
 def _check_arm_q(arm_q: npt.ArrayLike | None, robot: Robot) -> npt.NDArray[np.float64]:
     if arm_q is None:
         return np.array([0.5 * (lim.lower + lim.upper) for lim in robot.artificial])
-    q = np.asarray(arm_q, dtype=float)
-    if q.shape != (N_JOINTS,) or not np.all(np.isfinite(q)):
-        raise ValueError(f"arm_q must be {N_JOINTS} finite joint angles in radians, got {arm_q!r}")
-    return q
+    return check.configuration(arm_q, "arm_q")
 
 
 def _check_marker(marker: Sequence[float] | None) -> tuple[float, float] | None:
     if marker is None:
         return None
-    xy = np.asarray(marker, dtype=float)
-    if xy.shape != (2,) or not np.all(np.isfinite(xy)):
-        raise ValueError(f"marker must be a finite point (x, y), got {marker!r}")
+    xy = check.vector(marker, "marker", 2)
     return float(xy[0]), float(xy[1])
 
 

@@ -30,6 +30,7 @@ from collections.abc import Sequence
 import numpy as np
 import numpy.typing as npt
 
+from .names import JOINTS, POST_FAILURE
 from .robot import Robot
 
 __all__ = ["reference_contains", "reference_grid", "sampling_band"]
@@ -125,15 +126,15 @@ def reference_contains(
     """
     pts = np.asarray(points, dtype=float).reshape(-1, 2)
     w0 = np.zeros(len(pts), dtype=bool)
-    for held in (1, 2, 3):
+    for held in JOINTS:
         todo = ~w0
         w0[todo] = _quantify(robot, held, pts[todo], robot.artificial, samples, every=False)
     out = {"W0": w0}
-    for i in (1, 2, 3):
-        out[f"W{i}"] = _quantify(robot, i, pts, robot.physical, samples, every=True)
+    for i, name in zip(JOINTS, POST_FAILURE):
+        out[name] = _quantify(robot, i, pts, robot.physical, samples, every=True)
     wf = out["W0"].copy()
     for i in robot.failures:
-        wf &= out[f"W{i}"]
+        wf &= out[POST_FAILURE[i - 1]]
     out["WF"] = wf
     return out
 

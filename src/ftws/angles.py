@@ -25,7 +25,7 @@ def wrap_angle(q: npt.ArrayLike) -> npt.NDArray[np.float64]:
     return (q + np.pi) % TWO_PI - np.pi
 
 
-def interval_offset(q: npt.ArrayLike, lower: float) -> npt.NDArray[np.float64]:
+def interval_offset(q: npt.ArrayLike, lower: npt.ArrayLike) -> npt.NDArray[np.float64]:
     """Return ``(q - lower) mod 2 pi`` in ``[0, 2 pi)``: where ``q`` sits after ``lower``.
 
     Examples
@@ -33,7 +33,7 @@ def interval_offset(q: npt.ArrayLike, lower: float) -> npt.NDArray[np.float64]:
     >>> float(interval_offset(-np.pi / 2, np.pi / 2)) == np.pi
     True
     """
-    return np.mod(np.asarray(q, dtype=float) - lower, TWO_PI)
+    return np.mod(np.asarray(q, dtype=float) - np.asarray(lower, dtype=float), TWO_PI)
 
 
 def in_interval(q: npt.ArrayLike, lower: float, span: float) -> npt.NDArray[np.bool_]:

@@ -77,6 +77,7 @@ __all__ = [
 ]
 
 Array = npt.NDArray[np.float64]
+IntArray = npt.NDArray[np.intp]
 ConfigFunction = Callable[[Array], Array]
 ForwardMap = Callable[[Array], Array]
 
@@ -577,7 +578,12 @@ def _refine_meeting(
 
 
 def _illinois(
-    g: Callable[[Array, Array], Array], idx: Array, lo: Array, hi: Array, glo: Array, ghi: Array
+    g: Callable[[Array, IntArray], Array],
+    idx: IntArray,
+    lo: Array,
+    hi: Array,
+    glo: Array,
+    ghi: Array,
 ) -> Array:
     """Roots of ``g(t, idx)`` bracketed by ``[lo, hi]`` (Illinois false position, batched)."""
     lo, hi, glo, ghi = lo.copy(), hi.copy(), glo.copy(), ghi.copy()
@@ -622,12 +628,12 @@ def _param_arc_params(
     vals = np.hypot(pts[:, None, 0] - cen[None, :, 0], pts[:, None, 1] - cen[None, :, 1]) - rad
     on = MEETING_TOL * scale
 
-    def g(t: Array, idx: Array) -> Array:
+    def g(t: Array, idx: IntArray) -> Array:
         p = a.point(t)
         return np.hypot(p[:, 0] - cen[idx, 0], p[:, 1] - cen[idx, 1]) - rad[idx]
 
     found_t: list[Array] = []
-    found_i: list[Array] = []
+    found_i: list[IntArray] = []
     ki, ai = np.nonzero(np.abs(vals) <= on)
     found_t.append(ts[ki])
     found_i.append(ai)
@@ -748,9 +754,9 @@ def split_into_pieces(curves: Sequence[Curve], scale: float) -> list[Piece]:
     members: dict[int, list[int]] = {}
     for k, g in coincident.items():
         members.setdefault(g, []).append(k)
-    for group in members.values():
-        angles = np.concatenate([np.array(cuts[k]) for k in group])
-        for k in group:
+    for grouped in members.values():
+        angles = np.concatenate([np.array(cuts[k]) for k in grouped])
+        for k in grouped:
             arc = curves[k]
             assert isinstance(arc, Arc)
             mapped = _arc_param(
@@ -827,10 +833,10 @@ def _arc_meetings(
         keep = np.ones(len(i), dtype=bool) if sign > 0 else h > 0
         px = cx[i] + along * ux - sign * h * uy
         py = cy[i] + along * uy + sign * h * ux
-        ta = _arc_param(np.arctan2(py - cy[i], px - cx[i]), phi0[i], span[i])
-        tb = _arc_param(np.arctan2(py - cy[j], px - cx[j]), phi0[j], span[j])
-        keep &= np.isfinite(ta) & np.isfinite(tb)
-        for a, b, sa, sb in zip(i[keep], j[keep], ta[keep], tb[keep]):
+        pa = _arc_param(np.arctan2(py - cy[i], px - cx[i]), phi0[i], span[i])
+        pb = _arc_param(np.arctan2(py - cy[j], px - cx[j]), phi0[j], span[j])
+        keep &= np.isfinite(pa) & np.isfinite(pb)
+        for a, b, sa, sb in zip(i[keep], j[keep], pa[keep], pb[keep]):
             cuts[index[a]].append(float(sa))
             cuts[index[b]].append(float(sb))
     return groups

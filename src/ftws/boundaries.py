@@ -134,7 +134,7 @@ def _face_critical(
 ) -> list[Curve]:
     """Images of ``q_joint = value`` with ``nJ_joint = 0``: where a self-motion touches the face."""
     l1, l2, l3 = links
-    out: list[Curve] = []
+    out: list[Curve | None] = []
     pinned = _pinned_by_null(links, joint, value)
     if joint == 1:
         # q1 fixed, q3 in {0, pi}, q2 turns.

@@ -271,9 +271,11 @@ class ProgressBar:
             self._drawn = False
 
 
-def _fixed_from_tokens(groups: Sequence[Sequence[float]] | None, option: str) -> dict[int, tuple]:
+def _fixed_from_tokens(
+    groups: Sequence[Sequence[float]] | None, option: str
+) -> dict[int, Sequence[float]]:
     """``[[1, -10, 10], ...]`` from ``--fix 1 -10 10`` -> ``{1: (-10.0, 10.0)}``."""
-    out: dict[int, tuple[float, float]] = {}
+    out: dict[int, Sequence[float]] = {}
     for joint, lo, hi in groups or ():
         if joint not in JOINTS:
             raise ValueError(f"{option}: joint must be 1, 2 or 3, got {joint:g}")
@@ -357,6 +359,7 @@ def _run_optimize(args: argparse.Namespace) -> int:
     physical = physical_from_tokens(args.physical)
     fixed = _fixed_from_tokens(args.fix, "--fix")
     bounds = _fixed_from_tokens(args.bound, "--bound")
+    search_bounds: dict[int | str, Sequence[float]] = dict(bounds)
     bar = ProgressBar(sys.stderr) if sys.stderr.isatty() else None
     try:
         result = optimize(
@@ -372,7 +375,7 @@ def _run_optimize(args: argparse.Namespace) -> int:
             maxiter=args.maxiter,
             popsize=args.popsize,
             polish_evals=args.polish_evals,
-            bounds=bounds or None,  # type: ignore[arg-type]
+            bounds=search_bounds or None,
             progress=bar,
         )
     finally:

@@ -477,7 +477,7 @@ def figure_bytes(ws: Workspace, fmt: str = "png", **plot_kwargs: object) -> byte
 
     fig = Figure(figsize=_FIGSIZE)
     ax = fig.add_subplot()
-    plot_workspace(ws, ax, **plot_kwargs)  # type: ignore[arg-type]
+    plot_workspace(ws, ax, **plot_kwargs)  # type: ignore[arg-type]  # checked by plot_workspace
     buffer = io.BytesIO()
     # Leave the creation date (SVG) and the software tag (PNG) out of the metadata.
     metadata = {"Date": None} if fmt == "svg" else {"Software": None}

@@ -119,7 +119,7 @@ def locked_configurations(
     q[..., locked - 1] = theta[..., None]
     q[..., ja - 1] = qa
     q[..., jb - 1] = qb
-    return ok[..., None] & good, q
+    return np.asarray(ok, dtype=bool)[..., None] & good, q
 
 
 def _cos_roots(phi: Array, c: Array) -> Array:

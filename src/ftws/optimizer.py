@@ -275,7 +275,7 @@ class _Space:
     joints: tuple[_JointSpace, _JointSpace, _JointSpace]
     links: tuple[float, float, float]
     total: float | None  # None: links are not searched
-    link_bounds: tuple[Pair, Pair, Pair] = ((0.0, 0.0),) * 3  # type: ignore[assignment]
+    link_bounds: tuple[Pair, Pair, Pair] = ((0.0, 0.0),) * 3
 
     def bounds(self) -> list[Pair]:
         out: list[Pair] = []
@@ -359,16 +359,16 @@ def _build_space(
             raise ValueError(
                 f"bounds must be a dict (joint 1-3 or 'L1'-'L3') -> (lo, hi), got {bounds!r}"
             )
-        for key, value in bounds.items():
-            if isinstance(key, str) and re.fullmatch(r"L[123]", key):
-                link_user[int(key[1])] = check.pair(value, f"bounds[{key!r}]")
+        for bound_key, value in bounds.items():
+            if isinstance(bound_key, str) and re.fullmatch(r"L[123]", bound_key):
+                link_user[int(bound_key[1])] = check.pair(value, f"bounds[{bound_key!r}]")
                 continue
-            if isinstance(key, bool) or key not in JOINTS:
+            if isinstance(bound_key, bool) or bound_key not in JOINTS:
                 raise ValueError(
-                    f"bounds: unknown key {key!r}; valid keys are joints 1, 2, 3 and "
+                    f"bounds: unknown key {bound_key!r}; valid keys are joints 1, 2, 3 and "
                     "'L1', 'L2', 'L3'"
                 )
-            joint = int(key)
+            joint = check.joint(bound_key, "bounds")
             if joint in pinned:
                 raise ValueError(f"bounds[{joint}]: joint {joint} is also in fixed")
             joint_bounds[joint] = check.pair(value, f"bounds[{joint}]")
@@ -448,7 +448,7 @@ def _build_space(
         joints=(spaces[0], spaces[1], spaces[2]),
         links=links,
         total=total,
-        link_bounds=link_bounds,  # type: ignore[arg-type]
+        link_bounds=link_bounds,
     )
 
 
@@ -720,9 +720,9 @@ def optimize(
     if progress is not None and not callable(progress):
         raise ValueError(f"progress must be callable(fraction, best_area), got {progress!r}")
     phys, fails = _normalise_physical(links, physical, failures)
-    link_tuple = tuple(float(v) for v in links)
+    link_tuple = (float(links[0]), float(links[1]), float(links[2]))  # checked above
     space = _build_space(
-        link_tuple,  # type: ignore[arg-type]
+        link_tuple,
         phys,
         bool(symmetric),
         fixed,
@@ -740,7 +740,7 @@ def optimize(
     if not symmetric and n > 0 and bounds is None:
         try:
             pre_space = _build_space(
-                link_tuple,  # type: ignore[arg-type]
+                link_tuple,
                 phys,
                 True,
                 fixed,
@@ -782,7 +782,7 @@ def optimize(
                     tol=0.0,
                     polish=False,
                     init="latinhypercube",
-                    **_de_seed_kwargs(int(seed)),  # type: ignore[arg-type]
+                    **_de_seed_kwargs(int(seed)),
                 )
                 if polish_evals > 0:
                     _polish(evaluator.objective, pre.x, pre_space.bounds(), int(polish_evals))
@@ -798,7 +798,7 @@ def optimize(
                 polish=False,
                 init="latinhypercube",
                 x0=x0,
-                **_de_seed_kwargs(int(seed)),  # type: ignore[arg-type]
+                **_de_seed_kwargs(int(seed)),
             )
             if polish_evals > 0:
                 # Start from the best acceptable design seen (DE's x is the same point

@@ -31,24 +31,27 @@ import numpy as np
 import numpy.typing as npt
 
 from .names import JOINTS, POST_FAILURE
-from .robot import Robot
+from .robot import JointLimits, Robot
 
 __all__ = ["reference_contains", "reference_grid", "sampling_band"]
 
 Array = npt.NDArray[np.float64]
 _CHUNK = 1 << 21  # points x samples evaluated at once
+Limits = Sequence[JointLimits | None]
 
 
-def _in_range(q: Array, lim: object) -> npt.NDArray[np.bool_]:
+def _in_range(q: Array, lim: JointLimits | None) -> npt.NDArray[np.bool_]:
     if lim is None:
         return np.ones(q.shape, dtype=bool)
-    lo, hi = lim.lower, lim.upper  # type: ignore[attr-defined]
+    lo, hi = lim.lower, lim.upper
     if hi - lo >= 2 * math.pi:
         return np.ones(q.shape, dtype=bool)
     return np.mod(q - lo, 2 * math.pi) <= hi - lo
 
 
-def _two_link(a: Array, b: float | Array, x: Array, y: Array) -> tuple[Array, Array, Array]:
+def _two_link(
+    a: Array, b: float | Array, x: Array, y: Array
+) -> tuple[Array, Array, npt.NDArray[np.bool_]]:
     """Both elbow solutions of a 2R arm with links ``a``, ``b``: first angle, second angle, ok."""
     with np.errstate(divide="ignore", invalid="ignore"):
         c = (x * x + y * y - a * a - b * b) / (2 * a * b)
@@ -59,7 +62,7 @@ def _two_link(a: Array, b: float | Array, x: Array, y: Array) -> tuple[Array, Ar
     return first, e, ok
 
 
-def _held(robot: Robot, held: int, theta: Array, x: Array, y: Array, limits: Sequence[object]):
+def _held(robot: Robot, held: int, theta: Array, x: Array, y: Array, limits: Limits):
     """Whether points (x, y) are reached with joint ``held`` at ``theta`` (arrays broadcast)."""
     l1, l2, l3 = robot.links
     if held == 1:
@@ -85,7 +88,12 @@ def _held(robot: Robot, held: int, theta: Array, x: Array, y: Array, limits: Seq
 
 
 def _quantify(
-    robot: Robot, held: int, points: Array, limits: Sequence[object], samples: int, every: bool
+    robot: Robot,
+    held: int,
+    points: Array,
+    limits: Limits,
+    samples: int,
+    every: bool,
 ) -> npt.NDArray[np.bool_]:
     """Reachable for every (or some) sampled angle of joint ``held`` in its artificial range."""
     lim = robot.artificial[held - 1]
@@ -155,7 +163,7 @@ def reference_grid(
     """
     half = margin * robot.reach
     h = 2 * half / n
-    xs = -half + h * (np.arange(n) + 0.5)
+    xs = np.asarray(-half + h * (np.arange(n) + 0.5), dtype=float)
     gx, gy = np.meshgrid(xs, xs)
     flat = reference_contains(robot, np.stack([gx.ravel(), gy.ravel()], axis=1), samples)
     return xs, xs.copy(), {k: v.reshape(n, n) for k, v in flat.items()}, h * h

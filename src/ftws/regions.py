@@ -111,10 +111,11 @@ def _distance_to_curves(points: Array, curves: Sequence[Curve], scale: float) ->
     out = np.empty((len(points), len(curves)))
     arcs = [k for k, c in enumerate(curves) if isinstance(c, Arc)]
     if arcs:
-        cen = np.array([curves[k].center for k in arcs])  # type: ignore[union-attr]
-        rad = np.array([curves[k].radius for k in arcs])  # type: ignore[union-attr]
-        phi0 = np.array([curves[k].phi0 for k in arcs])  # type: ignore[union-attr]
-        span = np.array([curves[k].span for k in arcs])  # type: ignore[union-attr]
+        arc_list = [c for c in curves if isinstance(c, Arc)]  # in the order of arcs
+        cen = np.array([a.center for a in arc_list])
+        rad = np.array([a.radius for a in arc_list])
+        phi0 = np.array([a.phi0 for a in arc_list])
+        span = np.array([a.span for a in arc_list])
         rel = points[:, None, :] - cen[None]
         dist_c = np.hypot(rel[..., 0], rel[..., 1])
         ang = np.arctan2(rel[..., 1], rel[..., 0])
@@ -159,7 +160,7 @@ def _side_tests(
         e = np.stack([np.cos(t[is_arc]), np.sin(t[is_arc])], axis=-1)
         mid[is_arc] = cen + rad * e
         tan[is_arc] = rad * np.stack([-e[:, 1], e[:, 0]], axis=-1)
-    for k in np.flatnonzero(~is_arc):
+    for k in np.flatnonzero(~is_arc).tolist():
         mid[k] = curves_of[k].point(np.array(t[k]))
         tan[k] = curves_of[k].tangent(np.array(t[k]))
     norm = np.hypot(tan[:, 0], tan[:, 1])
@@ -175,15 +176,18 @@ def _side_tests(
     if col and is_arc.any():
         near = TANGENT_TOL * scale
         own = np.flatnonzero(is_arc)
-        oc = np.array([curves_of[k].center for k in own])  # type: ignore[union-attr]
-        orad = np.array([curves_of[k].radius for k in own])  # type: ignore[union-attr]
-        cc = np.array([curves[k].center for k in col])  # type: ignore[union-attr]
-        crad = np.array([curves[k].radius for k in col])  # type: ignore[union-attr]
+        own_arcs = [c for c in curves_of if isinstance(c, Arc)]  # in the order of own
+        col_arcs = [c for c in curves if isinstance(c, Arc)]  # in the order of col
+        oc = np.array([a.center for a in own_arcs])
+        orad = np.array([a.radius for a in own_arcs])
+        cc = np.array([a.center for a in col_arcs])
+        crad = np.array([a.radius for a in col_arcs])
         d = np.hypot(oc[:, None, 0] - cc[None, :, 0], oc[:, None, 1] - cc[None, :, 1])
         same = (d <= near) & (np.abs(orad[:, None] - crad[None, :]) <= near)
-        sub = dist[np.ix_(own, col)]
+        cols = np.array(col, dtype=np.intp)
+        sub = dist[np.ix_(own, cols)]
         sub[same] = np.inf
-        dist[np.ix_(own, col)] = sub
+        dist[np.ix_(own, cols)] = sub
     nearest = dist.min(axis=1) if dist.shape[1] else np.full(n, np.inf)
     eps = np.clip(EPS_FRACTION * nearest, EPS_MIN * scale, EPS_MAX * scale)
     inside = membership(np.concatenate([mid + eps[:, None] * normal, mid - eps[:, None] * normal]))
@@ -222,7 +226,7 @@ def _oriented_points(boundary: Sequence[BoundaryPiece]) -> Array:
         rad = np.array([a.radius for a in arcs])[:, None, None]
         ang = t[is_arc]
         out[is_arc] = cen + rad * np.stack([np.cos(ang), np.sin(ang)], axis=-1)
-    for k in np.flatnonzero(~is_arc):
+    for k in np.flatnonzero(~is_arc).tolist():
         out[k] = boundary[k].piece.curve.point(t[k])
     backward = np.array([bp.orientation < 0 for bp in boundary], dtype=bool)
     out[backward] = out[backward, ::-1]

@@ -13,8 +13,9 @@ from __future__ import annotations
 
 import json
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 from . import validation as check
 from .angles import JointLimits
@@ -181,8 +182,8 @@ class Robot:
         return self.design().to_dict(tagged=False)
 
 
-def _triple(values: object) -> tuple:  # type: ignore[type-arg]  # callers annotate the element type
-    out = tuple(values)  # type: ignore[call-overload]  # any iterable
+def _triple(values: Iterable[Any]) -> tuple[Any, ...]:
+    out = tuple(values)
     if len(out) != N_JOINTS:
         raise ValueError(f"expected {N_JOINTS} entries (one per joint), got {len(out)}")
     return out

@@ -19,7 +19,7 @@ import math
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, cast
 
 from . import validation as check
 from .names import JOINTS, N_JOINTS, REGION_NAMES, check_region_name
@@ -300,7 +300,9 @@ def sweep(
         new_art: list[object] = list(artificial)
         param._apply(new_links, new_art, v)
         try:
-            Robot.from_degrees(new_links, new_art, physical, failures)
+            Robot.from_degrees(
+                cast("list[float]", new_links), cast("list[Pair]", new_art), physical, failures
+            )
         except ValueError as exc:
             raise ValueError(f"sweep {vary}={v:g}: {exc}") from None
         robots.append((v, new_links, new_art))

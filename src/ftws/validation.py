@@ -27,7 +27,8 @@ from __future__ import annotations
 
 import math
 import numbers
-from collections.abc import Collection, Sequence
+from collections.abc import Collection, Iterable, Sequence
+from typing import cast
 
 import numpy as np
 import numpy.typing as npt
@@ -235,7 +236,7 @@ def joint(value: object, field: str = "joint") -> int:
     """
     if isinstance(value, bool) or value not in JOINTS:
         raise ValueError(f"{field} must be {_JOINT_LIST}, got {value!r}")
-    return int(value)  # type: ignore[call-overload]  # one of JOINTS
+    return int(value)  # one of JOINTS, checked above
 
 
 def failure_set(values: object, field: str = "failures") -> tuple[int, ...]:
@@ -250,19 +251,22 @@ def failure_set(values: object, field: str = "failures") -> tuple[int, ...]:
     ...
     ValueError: failures: unknown joint 4; valid joints are 1, 2, 3
     """
-    if isinstance(values, str | bytes) or not isinstance(values, Collection):
+    items: Iterable[object]
+    if isinstance(values, Collection) and not isinstance(values, str | bytes):
+        items = values
+    else:
         try:
-            values = list(values)  # type: ignore[call-overload]  # any iterable will do
+            items = list(cast("Iterable[object]", values))  # any iterable will do
         except TypeError:
             raise ValueError(
                 f"{field} must be a collection of joints from {JOINTS}, got {values!r}"
             ) from None
     out = set()
-    for item in values:
+    for item in items:
         if isinstance(item, bool) or item not in JOINTS:
             valid = ", ".join(map(str, JOINTS))
             raise ValueError(f"{field}: unknown joint {item!r}; valid joints are {valid}")
-        out.add(int(item))
+        out.add(int(cast("int", item)))
     return tuple(sorted(out))
 
 

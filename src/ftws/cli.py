@@ -359,7 +359,7 @@ def _run_optimize(args: argparse.Namespace) -> int:
     physical = physical_from_tokens(args.physical)
     fixed = _fixed_from_tokens(args.fix, "--fix")
     bounds = _fixed_from_tokens(args.bound, "--bound")
-    search_bounds: dict[int | str, Sequence[float]] = dict(bounds)
+    search_bounds: dict[int | str, Sequence[float]] = {k: v for k, v in bounds.items()}
     bar = ProgressBar(sys.stderr) if sys.stderr.isatty() else None
     try:
         result = optimize(

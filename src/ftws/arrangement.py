@@ -1,11 +1,11 @@
-"""Generic arrangement geometry: arcs, parametric curves, their meeting points and pieces.
+"""Generic arrangement geometry: where plane curves meet, and their split into pieces.
 
 An *arrangement* is a set of plane curves cut at every point where two of
-them meet (or one meets itself) into simple :class:`Piece` objects. This
-module knows curves only: circular :class:`Arc` objects (intersected in
-closed form) and :class:`ParamCurve` objects (a configuration function and a
-forward map, evaluated pointwise, met at the roots of an exact signed
-distance or by least squares). It has no kinematics and no robot: the
+them meet (or one meets itself) into simple :class:`Piece` objects. The
+curves are those of :mod:`ftws.curves` (re-exported here): circular
+:class:`Arc` objects (intersected in closed form) and :class:`ParamCurve`
+objects (a configuration function and a forward map, evaluated pointwise,
+met at the roots of an exact signed distance or by least squares). It has no kinematics and no robot: the
 candidate families that produce the curves live in :mod:`ftws.boundaries`,
 so another arm can reuse everything here.
 
@@ -13,21 +13,22 @@ Lengths are in the units of the curves; every tolerance is relative to a
 length ``scale`` (the robot's reach) and named in :mod:`ftws.tolerances`.
 Angles and arc parameters are in radians.
 
->>> arc = Arc.from_circle((0.0, 0.0), 1.0, 0.0, 2 * math.pi)
->>> round(Piece(arc, arc.t0, arc.t1).green(), 12) == round(math.pi, 12)  # the unit disc
-True
+>>> a = Arc.from_circle((0.0, 0.0), 1.0, 0.0, 2 * math.pi)
+>>> b = Arc.from_circle((1.0, 0.0), 1.0, 0.0, 2 * math.pi)
+>>> len(split_into_pieces([a, b], scale=2.0))  # each cut at its seam and two crossings
+6
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field, replace
 
 import numpy as np
 import numpy.typing as npt
 
 from .angles import interval_offset
+from .curves import Arc, ConfigFunction, Curve, ForwardMap, ParamCurve, Piece, restrict_curve
 from .tolerances import (
     ANGLE_TOL,
     ARC_COARSE_ERROR,
@@ -35,11 +36,7 @@ from .tolerances import (
     COPY_SAMPLES,
     COPY_TOL,
     CURVE_COARSE_ERROR,
-    CURVE_MAX_SAMPLES,
-    CURVE_REFINE_ROUNDS,
-    CURVE_START_SAMPLES,
     GOLDEN_RATIO_INV,
-    GREEN_CHORD_ERROR,
     HIT_PARAM_TOL,
     JUNCTION_TOL,
     LM_DAMPING_STALL,
@@ -47,8 +44,6 @@ from .tolerances import (
     MEETING_PARAM_TOL,
     MEETING_TOL,
     MERGE_TOL,
-    MIN_PARAM_GAP,
-    MIN_SAMPLE_STEP,
     REFINE_MEETING_ITERS,
     REFINED_GAP2,
     ROOT_ITERS,
@@ -56,7 +51,6 @@ from .tolerances import (
     SAME_PIECE_ANGLE,
     SELF_COARSE_ERROR,
     SELF_PARAM_GAP,
-    TANGENT_STEP,
     TANGENT_TOL,
     TINY,
     TOUCH_SEARCH_ITERS,
@@ -78,246 +72,9 @@ __all__ = [
 
 Array = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.intp]
-ConfigFunction = Callable[[Array], Array]
-ForwardMap = Callable[[Array], Array]
+__all__ += ["ConfigFunction", "ForwardMap"]
 
 _PI = math.pi
-
-
-# --------------------------------------------------------------------------- curves
-
-
-@dataclass(frozen=True, eq=False)
-class Arc:
-    """A circular arc ``center + radius * e(phi)``, ``phi`` in ``[phi0, phi0 + span]``.
-
-    An arc of a candidate family is the image of configurations with every
-    joint fixed but one, ``free``, turning: ``q_free = phi - offset``. An arc
-    that no configuration makes (:meth:`from_circle`) has ``free = 0`` and no
-    configurations.
-
-    Attributes
-    ----------
-    center : tuple of float
-    radius : float
-    phi0, span : float
-        Start angle and angular extent (radians), ``0 <= span <= 2 pi``.
-    free : int
-        The joint (1-based) that turns along the arc, 0 for none.
-    fixed : tuple of float
-        Joint angles (radians), one per joint; the entry of ``free`` is NaN.
-    offset : float
-        ``q_free = phi - offset``.
-    family : str
-        Which candidate case produced the arc, for inspection.
-    """
-
-    center: tuple[float, float]
-    radius: float
-    phi0: float
-    span: float
-    free: int
-    fixed: tuple[float, ...]
-    offset: float
-    family: str
-
-    @classmethod
-    def from_circle(
-        cls, center: Sequence[float], radius: float, phi0: float, span: float, family: str = ""
-    ) -> Arc:
-        """An arc of a plain circle (no joints): ``center + radius e(phi)``, radians.
-
-        Examples
-        --------
-        >>> Arc.from_circle((1.0, 0.0), 2.0, 0.0, math.pi).point(math.pi / 2).round(12)
-        array([1., 2.])
-        """
-        return cls(
-            center=(float(center[0]), float(center[1])),
-            radius=float(radius),
-            phi0=float(phi0),
-            span=float(span),
-            free=0,
-            fixed=(),
-            offset=0.0,
-            family=family,
-        )
-
-    @property
-    def t0(self) -> float:
-        """Start of the parameter range (the angle ``phi``)."""
-        return self.phi0
-
-    @property
-    def t1(self) -> float:
-        """End of the parameter range."""
-        return self.phi0 + self.span
-
-    def point(self, t: npt.ArrayLike) -> Array:
-        """Points at parameters ``t`` (angles, radians), shape ``t.shape + (2,)``."""
-        t = np.asarray(t, dtype=float)
-        return np.stack(
-            [self.center[0] + self.radius * np.cos(t), self.center[1] + self.radius * np.sin(t)],
-            axis=-1,
-        )
-
-    def tangent(self, t: npt.ArrayLike) -> Array:
-        """Derivative ``d point / dt``."""
-        t = np.asarray(t, dtype=float)
-        return self.radius * np.stack([-np.sin(t), np.cos(t)], axis=-1)
-
-    def joints(self, t: npt.ArrayLike) -> Array:
-        """Configurations (radians) that map to ``point(t)``, shape ``t.shape + (n_joints,)``."""
-        t = np.asarray(t, dtype=float)
-        q = np.broadcast_to(np.array(self.fixed, dtype=float), t.shape + (len(self.fixed),)).copy()
-        if self.free:
-            q[..., self.free - 1] = t - self.offset
-        return q
-
-    def green(self, ta: float, tb: float) -> float:
-        """``1/2 * integral (x dy - y dx)`` from ``ta`` to ``tb``, exactly."""
-        cx, cy = self.center
-        r = self.radius
-        return 0.5 * (
-            r * r * (tb - ta)
-            + r * (cx * (math.sin(tb) - math.sin(ta)) - cy * (math.cos(tb) - math.cos(ta)))
-        )
-
-    def samples(self, ta: float, tb: float, max_error: float) -> Array:
-        """Parameters from ``ta`` to ``tb`` whose chords deviate at most ``max_error``."""
-        if self.radius <= max_error:
-            step = _PI / 2
-        else:
-            step = 2.0 * math.acos(max(1.0 - max_error / self.radius, -1.0))
-        n = max(1, math.ceil(abs(tb - ta) / max(step, MIN_SAMPLE_STEP)))
-        return np.linspace(ta, tb, n + 1)
-
-
-@dataclass(eq=False)
-class ParamCurve:
-    """A curve that is not a circle, evaluated pointwise: ``forward(func(t))``.
-
-    ``func(t)`` returns configurations of shape ``t.shape + (n_joints,)``
-    (radians) and ``forward`` maps them to points ``(..., 2)``; the curve is
-    defined for ``t`` in ``[t0, t1]``, where ``func`` is finite. ``scale`` is
-    the length its tolerances are relative to (the robot's reach).
-    """
-
-    func: ConfigFunction
-    forward: ForwardMap
-    scale: float
-    t0: float
-    t1: float
-    family: str
-    _cache: dict[str, Array] = field(default_factory=dict, repr=False)
-
-    def joints(self, t: npt.ArrayLike) -> Array:
-        """Configurations (radians) along the curve."""
-        return self.func(np.asarray(t, dtype=float))
-
-    def point(self, t: npt.ArrayLike) -> Array:
-        """Points at parameters ``t``."""
-        return self.forward(self.joints(t))
-
-    def tangent(self, t: npt.ArrayLike) -> Array:
-        """Derivative ``d point / dt`` by a central difference."""
-        t = np.asarray(t, dtype=float)
-        h = TANGENT_STEP * max(1.0, self.t1 - self.t0)
-        ta = np.clip(t - h, self.t0, self.t1)
-        tb = np.clip(t + h, self.t0, self.t1)
-        d = (tb - ta)[..., None]
-        return (self.point(tb) - self.point(ta)) / np.where(d > 0, d, 1.0)
-
-    def green(self, ta: float, tb: float) -> float:
-        """``1/2 * integral (x dy - y dx)`` from ``ta`` to ``tb``.
-
-        Sums the chords of a polyline refined until no chord deviates more than
-        ``GREEN_CHORD_ERROR * scale`` from the curve, each corrected by the
-        parabolic segment through its mid-parameter point (4/3 of the inscribed
-        triangle, as Simpson's rule). The chords alone are already within
-        ``GREEN_CHORD_ERROR * scale * length`` of the exact value.
-        """
-        ts = self.samples(ta, tb, GREEN_CHORD_ERROR * self.scale)
-        p = self.point(ts)
-        pm = self.point(0.5 * (ts[:-1] + ts[1:]))
-        p0, p1 = p[:-1], p[1:]
-        chords = 0.5 * (p0[:, 0] * p1[:, 1] - p0[:, 1] * p1[:, 0])
-        d1, dm = p1 - p0, pm - p0
-        bulge = (2.0 / 3.0) * (dm[:, 0] * d1[:, 1] - dm[:, 1] * d1[:, 0])
-        return float(np.sum(chords) - np.sum(bulge))
-
-    def samples(self, ta: float, tb: float, max_error: float) -> Array:
-        """Parameters from ``ta`` to ``tb``, refined until chords deviate at most ``max_error``."""
-        ts = np.linspace(ta, tb, CURVE_START_SAMPLES)
-        for _ in range(CURVE_REFINE_ROUNDS):
-            mid = 0.5 * (ts[:-1] + ts[1:])
-            p0, p1, pm = self.point(ts[:-1]), self.point(ts[1:]), self.point(mid)
-            chord = p1 - p0
-            length = np.hypot(chord[:, 0], chord[:, 1])
-            rel = pm - p0
-            dev = np.abs(chord[:, 0] * rel[:, 1] - chord[:, 1] * rel[:, 0]) / np.where(
-                length > 0, length, 1.0
-            )
-            # A chord much shorter than its mid-point offset is a cusp-like end: refine it too.
-            dev = np.maximum(dev, np.where(length > 0, 0.0, np.hypot(rel[:, 0], rel[:, 1])))
-            bad = (dev > max_error) & (np.diff(ts) > MIN_PARAM_GAP)
-            if not bad.any() or len(ts) > CURVE_MAX_SAMPLES:
-                break
-            ts = np.sort(np.concatenate([ts, mid[bad]]))
-        return ts
-
-
-Curve = Arc | ParamCurve
-
-
-@dataclass(frozen=True, eq=False)
-class Piece:
-    """A simple piece of a candidate curve between two consecutive split parameters.
-
-    The paper's W-check: each piece is tested as a whole for membership of the
-    true boundary.
-    """
-
-    curve: Curve
-    ta: float
-    tb: float
-
-    @property
-    def family(self) -> str:
-        """The candidate case of the parent curve."""
-        return self.curve.family
-
-    def midpoint_param(self) -> float:
-        """Parameter of the piece's middle."""
-        return 0.5 * (self.ta + self.tb)
-
-    def polyline(self, max_error: float) -> Array:
-        """Points along the piece, shape (M, 2), at most ``max_error`` from the curve."""
-        return self.curve.point(self.curve.samples(self.ta, self.tb, max_error))
-
-    def green(self) -> float:
-        """The piece's contribution ``1/2 * integral (x dy - y dx)`` along increasing parameter."""
-        return self.curve.green(self.ta, self.tb)
-
-    def joints(self, n: int = 2) -> Array:
-        """``n`` configurations (radians) evenly along the piece, shape (n, n_joints)."""
-        return self.curve.joints(np.linspace(self.ta, self.tb, n))
-
-
-def restrict_curve(curve: Curve, ta: float, tb: float) -> Curve:
-    """The part of ``curve`` between parameters ``ta < tb``.
-
-    Examples
-    --------
-    >>> arc = Arc.from_circle((0.0, 0.0), 1.0, 0.0, math.pi)
-    >>> restrict_curve(arc, 0.5, 1.0).span
-    0.5
-    """
-    if isinstance(curve, Arc):
-        return replace(curve, phi0=ta, span=tb - ta)
-    return ParamCurve(
-        func=curve.func, forward=curve.forward, scale=curve.scale, t0=ta, t1=tb, family=curve.family
-    )
 
 
 def without_arc_copies(curves: list[Curve], scale: float) -> list[Curve]:
@@ -524,16 +281,8 @@ def _self_params(a: ParamCurve, scale: float) -> list[float]:
 
 
 def _coarse(curve: Curve, max_error: float) -> tuple[Array, Array]:
-    """Samples and points of a curve for the intersection search, cached on ParamCurves."""
-    if isinstance(curve, ParamCurve):
-        key = f"coarse:{max_error!r}:{curve.t0!r}:{curve.t1!r}"
-        if key not in curve._cache:
-            ts = curve.samples(curve.t0, curve.t1, max_error)
-            curve._cache[key] = np.stack([ts, *curve.point(ts).T], axis=1)
-        data = curve._cache[key]
-        return data[:, 0], data[:, 1:]
-    ts = curve.samples(curve.t0, curve.t1, max_error)
-    return ts, curve.point(ts)
+    """Samples and points of a curve for the meeting search (cached on ParamCurves)."""
+    return curve.coarse(max_error)
 
 
 def _refine_meeting(

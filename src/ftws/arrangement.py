@@ -5,9 +5,9 @@ them meet (or one meets itself) into simple :class:`Piece` objects. The
 curves are those of :mod:`ftws.curves` (re-exported here): circular
 :class:`Arc` objects (intersected in closed form) and :class:`ParamCurve`
 objects (a configuration function and a forward map, evaluated pointwise,
-met at the roots of an exact signed distance or by least squares). It has no kinematics and no robot: the
-candidate families that produce the curves live in :mod:`ftws.boundaries`,
-so another arm can reuse everything here.
+met at the roots of an exact signed distance or by least squares). It has
+no kinematics and no robot: the candidate families that produce the curves
+live in :mod:`ftws.boundaries`, so another arm can reuse everything here.
 
 Lengths are in the units of the curves; every tolerance is relative to a
 length ``scale`` (the robot's reach) and named in :mod:`ftws.tolerances`.

@@ -8,6 +8,18 @@ exactly from Green's theorem summed over the oriented true boundary pieces
 (arcs in closed form), and the shapely geometry from the faces that those
 pieces enclose, each face kept or dropped by the exact membership test at
 an interior point.
+
+Nothing here knows a robot: the membership test comes in as a function, so
+the same code assembles any region of any arrangement. An annulus from its
+two circles:
+
+>>> from ftws.curves import Arc
+>>> circles = [Arc.from_circle((0.0, 0.0), r, 0.0, 2 * np.pi) for r in (1.0, 2.0)]
+>>> def ring(p):
+...     return (np.hypot(p[:, 0], p[:, 1]) >= 1.0) & (np.hypot(p[:, 0], p[:, 1]) <= 2.0)
+>>> region = build_region("ring", circles, ring, scale=2.0, max_error=1e-3)
+>>> round(region.area / np.pi, 12), region.components, region.exact_area
+(3.0, 1, True)
 """
 
 from __future__ import annotations
@@ -398,6 +410,14 @@ def build_region(
     finer ``max_error`` (up to 10**-4 of the first). If it still disagrees, the
     polygon is rebuilt from every face of the whole arrangement, each kept by
     the exact test, and the area taken from it (``exact_area`` False).
+
+    Examples
+    --------
+    >>> from ftws.curves import Arc
+    >>> disc = Arc.from_circle((0.0, 0.0), 1.0, 0.0, 2 * np.pi)
+    >>> empty = build_region("none", [disc], lambda p: np.zeros(len(p), bool), 1.0, 1e-3)
+    >>> empty.area, empty.components, empty.geometry.is_empty
+    (0.0, 0, True)
     """
     pieces = split_into_pieces(curves, scale)
     boundary = classify_pieces(pieces, curves, membership, scale)

@@ -222,6 +222,16 @@ def test_result_to_dict_and_workspace() -> None:
     data = r.to_dict()
     assert data["area"] == r.area and data["artificial"][0] == [-11.0, 11.0]
     assert r.workspace().area("WF") == r.area
+    # The result carries the one record of a design in degrees; the old fields read it.
+    assert isinstance(r.design, ftws.Design)
+    assert (r.links, r.artificial, r.failures) == (
+        r.design.links,
+        r.design.artificial,
+        r.design.failures,
+    )
+    assert r.physical is None and r.design.physical == (None, None, None)
+    assert ftws.compute_robot(r.design.to_robot()).area("WF") == r.area
+    assert ftws.Design.from_json(r.design.to_json()) == r.design
 
 
 @pytest.mark.parametrize(

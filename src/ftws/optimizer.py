@@ -321,6 +321,9 @@ def optimize(
 ) -> OptimizeResult:
     """Find artificial joint limits (and optionally link lengths) that maximise WF's area.
 
+    A user-facing edge: every angle in and out is in **degrees** (radians
+    only inside the engine).
+
     The objective, the exact area of WF, is piecewise smooth with jumps where
     WF's boundary changes cases, so the search is global first
     (:func:`scipy.optimize.differential_evolution`, seeded, ``polish=False``)

@@ -242,6 +242,9 @@ def sweep(
 ) -> list[SweepRow]:
     """Recompute every region while one parameter runs over ``values``.
 
+    A user-facing edge: limits and values are in **degrees** (radians only
+    inside the engine).
+
     Parameters
     ----------
     links : sequence of 3 floats

@@ -20,14 +20,16 @@ __all__ = [
 ]
 
 Array = npt.NDArray[np.float64]
+#: Link lengths: a sequence of 3 floats or an array of shape (3,).
+Links = Sequence[float] | npt.NDArray[np.floating]
 
 
-def _links(links: Sequence[float]) -> tuple[float, float, float]:
+def _links(links: Links) -> tuple[float, float, float]:
     l1, l2, l3 = (float(v) for v in links)
     return l1, l2, l3
 
 
-def forward_kinematics(links: Sequence[float], q: npt.ArrayLike) -> Array:
+def forward_kinematics(links: Links, q: npt.ArrayLike) -> Array:
     """End-effector position ``f(q)`` of a planar 3R arm.
 
     Parameters
@@ -56,7 +58,7 @@ def forward_kinematics(links: Sequence[float], q: npt.ArrayLike) -> Array:
     return np.stack([x, y], axis=-1)
 
 
-def joint_positions(links: Sequence[float], q: npt.ArrayLike) -> Array:
+def joint_positions(links: Links, q: npt.ArrayLike) -> Array:
     """Positions of the base, joints 2 and 3 and the end effector.
 
     Parameters
@@ -82,7 +84,7 @@ def joint_positions(links: Sequence[float], q: npt.ArrayLike) -> Array:
     return np.concatenate([zero, np.cumsum(steps, axis=-2)], axis=-2)
 
 
-def jacobian(links: Sequence[float], q: npt.ArrayLike) -> Array:
+def jacobian(links: Links, q: npt.ArrayLike) -> Array:
     """The 2x3 Jacobian ``df/dq``.
 
     Parameters
@@ -113,7 +115,7 @@ def jacobian(links: Sequence[float], q: npt.ArrayLike) -> Array:
     return np.stack([row_x, row_y], axis=-2)
 
 
-def null_vector(links: Sequence[float], q: npt.ArrayLike) -> Array:
+def null_vector(links: Links, q: npt.ArrayLike) -> Array:
     """Canonical null vector ``nJ`` of the Jacobian (the paper's eq. 10).
 
     ``nJ = (l2 l3 s3, -l2 l3 s3 - l1 l3 s23, l1 l2 s2 + l1 l3 s23)``; it is zero

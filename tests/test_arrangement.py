@@ -221,13 +221,8 @@ def test_green_of_a_closed_curve_is_within_the_chord_bound() -> None:
     assert abs(ellipse.green(0.0, 2 * math.pi) - 2 * math.pi) <= bound
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="ParamCurve.green subtracts its parabolic correction instead of adding it, "
-    "doubling the chord error (3.3e-6 here; 4e-14 with the sign fixed). Left for a "
-    "separate fix: this branch keeps the mathematics unchanged.",
-)
 def test_green_of_a_closed_curve_is_its_area() -> None:
+    # The parabolic correction once had the wrong sign (3.3e-6 relative off here).
     ellipse = curve(lambda t: (2.0 * np.cos(t), np.sin(t)), 0.0, 2 * math.pi)
     # Chords within GREEN_CHORD_ERROR * scale, corrected by parabolic segments (Simpson):
     # far below 1e-9 of the area (pi * a * b).

@@ -204,8 +204,11 @@ class ParamCurve:
         p0, p1 = p[:-1], p[1:]
         chords = 0.5 * (p0[:, 0] * p1[:, 1] - p0[:, 1] * p1[:, 0])
         d1, dm = p1 - p0, pm - p0
+        # The parabolic segment between a chord and the curve is 4/3 of the triangle
+        # (p0, pm, p1); it adds to the area where the curve bulges to the right of the
+        # chord (outwards along a counter-clockwise loop): (2/3) * cross(dm, d1).
         bulge = (2.0 / 3.0) * (dm[:, 0] * d1[:, 1] - dm[:, 1] * d1[:, 0])
-        return float(np.sum(chords) - np.sum(bulge))
+        return float(np.sum(chords) + np.sum(bulge))
 
     def coarse(self, max_error: float) -> tuple[Array, Array]:
         """Samples of the whole curve and their points, within ``max_error`` (cached)."""

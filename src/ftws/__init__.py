@@ -14,6 +14,8 @@ from .membership import in_w0, in_wi, region_contains
 from .regions import BoundaryPiece, Region
 from .robot import REGION_NAMES, JointLimits, Robot
 from .selfmotion import NullTrace, SelfMotionManifold, preimage, trace_null_vector
+from .taskpaths import PathVerdict, path_after_failure
+from .tasks import Task, TaskReport, check_task
 from .workspace import Verdict, Workspace, compute, compute_robot
 
 __all__ = [
@@ -26,15 +28,19 @@ __all__ = [
     "JointLimits",
     "NullTrace",
     "ParamCurve",
+    "PathVerdict",
     "Piece",
     "REGION_NAMES",
     "Region",
     "Robot",
     "SelfMotionManifold",
+    "Task",
+    "TaskReport",
     "Workspace",
     "candidates",
     "candidates_w0",
     "candidates_wi",
+    "check_task",
     "compute",
     "compute_robot",
     "forward_kinematics",
@@ -45,6 +51,7 @@ __all__ = [
     "joint_positions",
     "null_vector",
     "optimize",
+    "path_after_failure",
     "preimage",
     "region_contains",
     "sweep",

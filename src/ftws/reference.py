@@ -32,7 +32,7 @@ import numpy.typing as npt
 
 from .robot import Robot
 
-__all__ = ["reference_contains", "reference_grid", "sampling_band"]
+__all__ = ["reference_contains", "reference_grid", "reference_path", "sampling_band"]
 
 Array = npt.NDArray[np.float64]
 _CHUNK = 1 << 21  # points x samples evaluated at once
@@ -170,3 +170,103 @@ def sampling_band(robot: Robot, samples: int) -> float:
     spans = [min(a.upper - a.lower, 2 * math.pi) for a in robot.artificial]
     h = max(spans) / max(samples - 1, 1)
     return robot.reach * h
+
+
+def _healthy_solutions(robot: Robot, held: int, theta: Array, x: float, y: float):
+    """Both elbow solutions of the healthy joints with joint ``held`` at ``theta``: (2, K) each."""
+    l1, l2, l3 = robot.links
+    if held == 1:
+        first, second, ok = _two_link(
+            np.asarray(l2), l3, x - l1 * np.cos(theta), y - l1 * np.sin(theta)
+        )
+        return first - theta, second, ok, (1, 2)
+    if held == 2:
+        sx, sy = l1 + l2 * np.cos(theta), l2 * np.sin(theta)
+        phi = np.arctan2(sy, sx)
+        first, second, ok = _two_link(np.hypot(sx, sy), l3, np.asarray(x), np.asarray(y))
+        return first - phi, second + phi - theta, ok, (0, 2)
+    tx, ty = l2 + l3 * np.cos(theta), l3 * np.sin(theta)
+    first, second, ok = _two_link(np.asarray(l1), np.hypot(tx, ty), np.asarray(x), np.asarray(y))
+    return first, second - np.arctan2(ty, tx), ok, (0, 1)
+
+
+def reference_path(
+    robot: Robot, path: npt.ArrayLike, joint: int, samples: int = 721, spacing: float | None = None
+) -> tuple[Array, npt.NDArray[np.bool_], Array]:
+    """Brute force, per lock angle: whether the healthy joints follow a path after ``joint`` locks.
+
+    For ``samples`` evenly spaced lock angles of ``A_joint`` (ends included),
+    the path is sampled at its vertices and at points at most ``spacing``
+    apart between them. From each of the two elbow solutions at the first
+    point, the healthy joints are traced by continuity: at each next point the
+    solution nearest (in joint space, modulo 2 pi) to the previous one is
+    taken. A trace is alive while the point is reachable and both healthy
+    joints are within their physical limits. No breakpoints, no branch labels.
+
+    Parameters
+    ----------
+    robot : Robot
+    path : array_like, shape (N, 2)
+    joint : int
+        The locked joint, 1, 2 or 3.
+    samples : int
+        Lock angles sampled over ``A_joint``.
+    spacing : float, optional
+        Largest distance between path samples; default the path length / 2000.
+
+    Returns
+    -------
+    theta : ndarray, shape (samples,)
+        The sampled lock angles (radians).
+    followable : ndarray of bool, shape (samples,)
+        Some trace is alive at every path sample.
+    broken_at : ndarray, shape (samples,)
+        Arc length of the first path sample where the trace that lasts
+        longest dies (the path's length when followable). The true break lies
+        between the previous sample and this one.
+
+    Examples
+    --------
+    >>> robot = Robot.from_degrees([1, 1, 1], [(0, 0)] * 3)
+    >>> _, ok, at = reference_path(robot, [[1.5, 0.0], [3.5, 0.0]], 1, samples=1, spacing=0.1)
+    >>> bool(ok[0]), round(float(at[0]), 9)  # x = 3 is the reach: the sample at 3.1 fails
+    (False, 1.6)
+    """
+    xy = np.asarray(path, dtype=float).reshape(-1, 2)
+    seg = np.hypot(*np.diff(xy, axis=0).T)
+    h = float(seg.sum()) / 2000 if spacing is None else float(spacing)
+    pts = [xy[:1]]
+    for k, length in enumerate(seg):
+        n = max(1, math.ceil(length / h))
+        u = np.arange(1, n + 1)[:, None] / n
+        pts.append(xy[k] + u * (xy[k + 1] - xy[k]))
+    pts_all = np.concatenate(pts)
+    s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(pts_all, axis=0).T))])
+    lim = robot.artificial[joint - 1]
+    theta = lim.lower + np.linspace(0.0, min(lim.upper - lim.lower, 2 * math.pi), samples)
+
+    def inside(qa: Array, qb: Array, idx: tuple[int, int]) -> npt.NDArray[np.bool_]:
+        return _in_range(qa, robot.physical[idx[0]]) & _in_range(qb, robot.physical[idx[1]])
+
+    def wrap(d: Array) -> Array:
+        return (d + math.pi) % (2 * math.pi) - math.pi
+
+    qa, qb, ok, idx = _healthy_solutions(robot, joint, theta, *pts_all[0])
+    best = np.full(samples, -1)
+    followable = np.zeros(samples, dtype=bool)
+    for start in (0, 1):
+        prev_a, prev_b = qa[start], qb[start]
+        alive = ok & inside(prev_a, prev_b, idx)
+        last = np.where(alive, 0, -1)
+        for m in range(1, len(pts_all)):
+            na, nb, okm, _ = _healthy_solutions(robot, joint, theta, *pts_all[m])
+            dist = wrap(na - prev_a) ** 2 + wrap(nb - prev_b) ** 2
+            pick = np.argmin(np.where(np.isnan(dist), np.inf, dist), axis=0)
+            cols = np.arange(samples)
+            prev_a, prev_b = na[pick, cols], nb[pick, cols]
+            alive &= okm & inside(prev_a, prev_b, idx)
+            last = np.where(alive, m, last)
+        best = np.maximum(best, last)
+        followable |= alive
+    broken_at = np.where(followable, s[-1], s[np.minimum(best + 1, len(s) - 1)])
+    return theta, followable, broken_at

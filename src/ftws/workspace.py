@@ -6,6 +6,7 @@ import threading
 from collections import OrderedDict
 from collections.abc import Callable, Hashable, Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 import numpy.typing as npt
@@ -16,6 +17,9 @@ from .boundaries import Curve, candidates
 from .membership import check_region_name, lock_angle_report, region_contains
 from .regions import BoundaryPiece, Region, build_region, restrict_curve
 from .robot import REGION_NAMES, Robot
+
+if TYPE_CHECKING:
+    from .tasks import Task, TaskReport
 
 __all__ = ["Verdict", "Workspace", "compute", "compute_robot", "clear_cache"]
 
@@ -227,6 +231,21 @@ class Workspace:
             "areas": {name: self.area(name) for name in REGION_NAMES},
             "components": {name: self.components(name) for name in REGION_NAMES},
         }
+
+    # -- tasks ---------------------------------------------------------------
+    def check_task(self, task: Task, *, after_failure: bool = True) -> TaskReport:
+        """Check points, a path or an area against WF (see :func:`ftws.tasks.check_task`).
+
+        Examples
+        --------
+        >>> from ftws import Task
+        >>> ws = compute((1, 2, 1), [(-11, 11), (-100, 100), (-150, 150)])
+        >>> ws.check_task(Task(points=[(3.7, 1.3)])).ok  # in W0 but not in WF
+        False
+        """
+        from .tasks import check_task
+
+        return check_task(self, task, after_failure=after_failure)
 
 
 def compute_robot(robot: Robot, *, resolution: float | None = None) -> Workspace:

@@ -1,0 +1,927 @@
+"""Tasks: points, a path or an area that must stay reachable after any one joint locks.
+
+A :class:`Task` is what a robot designer starts from: "these points, this
+path, this area must still be reachable after a failure". :func:`check_task`
+(or :meth:`ftws.Workspace.check_task`) compares it with one design's WF and
+returns a :class:`TaskReport`:
+
+* points: the exact membership tests, point by point, with the reason of
+  :meth:`~ftws.Workspace.explain` for every point outside WF;
+* a path or an area: containment in each region's polygon, whose edges lie
+  within the chord error ``ws.max_error`` of the exact arcs, together with
+  the exact tests at the task's vertices (and at the deepest point of any
+  stretch that leaves the polygon by less than the chord error);
+* a path, in addition: whether the healthy joints can still follow it after
+  each joint of the failure set locks (:func:`ftws.taskpaths.path_after_failure`).
+
+Coordinates are in the units of the link lengths; lock angles are radians in
+the records and degrees only in :meth:`TaskReport.summary` and
+:meth:`TaskReport.describe`, which are for people and files.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from types import MappingProxyType
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import numpy.typing as npt
+import shapely
+
+from .names import FAILURE_TOLERANT, PRE_FAILURE, REGION_NAMES, post_failure_region
+from .taskpaths import PathVerdict, path_after_failure
+
+if TYPE_CHECKING:
+    from .workspace import Verdict, Workspace
+
+__all__ = [
+    "MAX_EXPLAINED",
+    "MAX_TASK_POINTS",
+    "TASK_KINDS",
+    "PointReason",
+    "Task",
+    "TaskReport",
+    "check_task",
+]
+
+Array = npt.NDArray[np.float64]
+
+#: The largest task: points, path vertices or area ring vertices in all.
+MAX_TASK_POINTS = 100_000
+#: At most this many points outside WF get an :meth:`~ftws.Workspace.explain` reason
+#: (each costs a few milliseconds); the rest are counted in ``TaskReport.unexplained``.
+MAX_EXPLAINED = 1000
+#: The kinds of task.
+TASK_KINDS = ("points", "path", "area")
+#: File types :meth:`Task.from_file` reads and :meth:`Task.to_file` writes.
+_FILE_TYPES = (".csv", ".geojson", ".json")
+#: Samples per stretch outside a region when measuring how far it sticks out.
+_DEPTH_SAMPLES = 1000
+#: The comment line that records a task's kind in the CSV files ftws writes.
+_CSV_KIND = re.compile(r"#\s*ftws task\s*:\s*(\S+)\s*")
+_CSV_SPLIT = re.compile(r"\s*[,;\t]\s*|\s+")
+_GEOJSON_KIND = {"Point": "points", "MultiPoint": "points", "LineString": "path", "Polygon": "area"}
+
+
+# -- input checks ----------------------------------------------------------------------
+
+
+def _as_coordinates(value: object, field: str) -> Array:
+    """An (N, 2) float array of finite numbers, or ValueError naming ``field``."""
+    try:
+        xy = np.array(value, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{field} must be an (N, 2) array of numbers, got {value!r}") from None
+    if xy.ndim == 1 and xy.shape == (2,) and field == "Task.points":
+        xy = xy[None]
+    if xy.ndim != 2 or xy.shape[1] != 2:
+        raise ValueError(f"{field} must have shape (N, 2), got shape {xy.shape}")
+    if len(xy) == 0:
+        raise ValueError(f"{field} is empty: a task needs at least one point")
+    _check_count(len(xy), field)
+    finite = np.all(np.isfinite(xy), axis=1)
+    if not np.all(finite):
+        row = int(np.flatnonzero(~finite)[0])
+        raise ValueError(
+            f"{field}: coordinates must be finite numbers, got {xy[row].tolist()} in row {row}"
+        )
+    return xy
+
+
+def _check_count(count: int, field: str) -> None:
+    if count > MAX_TASK_POINTS:
+        raise ValueError(
+            f"{field}: a task has at most {MAX_TASK_POINTS} points (MAX_TASK_POINTS), "
+            f"got {count}; split it into several tasks"
+        )
+
+
+def _geometry_types(value: object) -> str | None:
+    return value.geom_type if isinstance(value, shapely.Geometry) else None
+
+
+def _points_from(value: object) -> Array:
+    kind = _geometry_types(value)
+    if kind is not None:
+        if kind not in ("Point", "MultiPoint"):
+            raise ValueError(f"Task.points: expected a Point or MultiPoint, got a {kind}")
+        if value.is_empty:  # type: ignore[attr-defined]
+            raise ValueError("Task.points is empty: a task needs at least one point")
+        value = shapely.get_coordinates(value)
+    return _as_coordinates(value, "Task.points")
+
+
+def _path_from(value: object) -> Array:
+    kind = _geometry_types(value)
+    if kind is not None:
+        if kind not in ("LineString", "LinearRing"):
+            raise ValueError(f"Task.path: expected a LineString, got a {kind}")
+        value = shapely.get_coordinates(value)
+    xy = _as_coordinates(value, "Task.path")
+    distinct = 1 + int(np.count_nonzero(np.any(np.diff(xy, axis=0) != 0, axis=1)))
+    if distinct < 2:
+        raise ValueError(f"Task.path needs at least two distinct vertices, got {distinct}")
+    return xy
+
+
+def _ring(xy: Array) -> Array:
+    """A ring without its closing vertex."""
+    if len(xy) > 1 and np.array_equal(xy[0], xy[-1]):
+        return xy[:-1]
+    return xy
+
+
+def _area_from(value: object) -> tuple[Array, tuple[Array, ...]]:
+    kind = _geometry_types(value)
+    holes: list[Array] = []
+    if kind is not None:
+        if kind != "Polygon":
+            raise ValueError(f"Task.area: expected a Polygon, got a {kind}")
+        if value.is_empty:  # type: ignore[attr-defined]
+            raise ValueError("Task.area is empty: a task needs at least one point")
+        poly: shapely.Polygon = value  # type: ignore[assignment]
+        exterior = _ring(_as_coordinates(shapely.get_coordinates(poly.exterior), "Task.area"))
+        for k, ring in enumerate(poly.interiors):
+            holes.append(
+                _ring(_as_coordinates(shapely.get_coordinates(ring), f"Task.area hole {k}"))
+            )
+    else:
+        exterior = _ring(_as_coordinates(value, "Task.area"))
+    _check_count(len(exterior) + sum(len(h) for h in holes), "Task.area")
+    if len(exterior) < 3:
+        raise ValueError(f"Task.area needs at least 3 vertices, got {len(exterior)}")
+    polygon = shapely.Polygon(exterior, holes)
+    if not polygon.is_valid:
+        raise ValueError(
+            f"Task.area must be a simple polygon (no self-crossing edges), "
+            f"got: {shapely.is_valid_reason(polygon)}"
+        )
+    if not polygon.area > 0:
+        raise ValueError("Task.area has zero area (its vertices are collinear)")
+    return exterior, tuple(holes)
+
+
+def _readonly(xy: Array) -> Array:
+    out = np.array(xy, dtype=float)
+    out.flags.writeable = False
+    return out
+
+
+# -- the task ----------------------------------------------------------------------------
+
+
+@dataclass(frozen=True, eq=False, init=False, repr=False)
+class Task:
+    """Points, a polyline path or a polygonal area that should lie in WF.
+
+    Build it with exactly one keyword: ``Task(points=xy)``, ``Task(path=xy)``
+    or ``Task(area=polygon)``, from an (N, 2) array (a single point may be
+    given as ``(x, y)``) or a shapely Point/MultiPoint, LineString or Polygon
+    (holes allowed); or read it with :meth:`from_file` / :meth:`from_geojson`.
+    Coordinates are in the units of the link lengths.
+
+    Attributes
+    ----------
+    kind : str
+        ``"points"``, ``"path"`` or ``"area"``.
+    xy : ndarray, shape (N, 2), read-only
+        The points; the path's vertices in order; the area's outer ring
+        (without repeating its first vertex).
+    holes : tuple of ndarray, shape (M, 2), read-only
+        An area's holes (empty otherwise).
+
+    Raises
+    ------
+    ValueError
+        For none or several of ``points``, ``path``, ``area``; an empty task;
+        NaN or infinite coordinates; a path without two distinct vertices; a
+        polygon that crosses itself or has no area; more than
+        :data:`MAX_TASK_POINTS` points.
+
+    Examples
+    --------
+    >>> Task(path=[(0.0, 2.0), (1.0, 2.0), (1.0, 1.5)])
+    Task(kind='path', vertices=3)
+    >>> Task(area=[(0, 0), (1, 1), (1, 0), (0, 1)])  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ValueError: Task.area must be a simple polygon (no self-crossing edges), got: Self-int...
+    """
+
+    kind: str
+    xy: Array
+    holes: tuple[Array, ...]
+
+    def __init__(self, *, points: object = None, path: object = None, area: object = None) -> None:
+        given = [
+            (k, v) for k, v in (("points", points), ("path", path), ("area", area)) if v is not None
+        ]
+        if len(given) != 1:
+            names = ", ".join(k for k, _ in given) or "none"
+            raise ValueError(f"Task takes exactly one of points=, path=, area=; got {names}")
+        kind, value = given[0]
+        holes: tuple[Array, ...] = ()
+        if kind == "points":
+            xy = _points_from(value)
+        elif kind == "path":
+            xy = _path_from(value)
+        else:
+            xy, holes = _area_from(value)
+        object.__setattr__(self, "kind", kind)
+        object.__setattr__(self, "xy", _readonly(xy))
+        object.__setattr__(self, "holes", tuple(_readonly(h) for h in holes))
+
+    def __repr__(self) -> str:
+        return f"Task(kind={self.kind!r}, vertices={len(self.vertices)})"
+
+    @property
+    def vertices(self) -> Array:
+        """Every vertex, shape (N, 2): the points, the path's vertices, or the area's rings.
+
+        For an area the outer ring comes first, then each hole; indices in a
+        :class:`TaskReport` refer to these rows.
+        """
+        if not self.holes:
+            return self.xy
+        return np.concatenate([self.xy, *self.holes])
+
+    @property
+    def geometry(self) -> shapely.Geometry:
+        """The task as a shapely MultiPoint, LineString or Polygon."""
+        if self.kind == "points":
+            return shapely.multipoints(self.xy)
+        if self.kind == "path":
+            return shapely.LineString(self.xy)
+        return shapely.Polygon(self.xy, list(self.holes))
+
+    @property
+    def length(self) -> float:
+        """Arc length of a path (0 for points; the perimeter of an area)."""
+        return 0.0 if self.kind == "points" else float(self.geometry.length)
+
+    # -- files ---------------------------------------------------------------------------
+    @classmethod
+    def from_file(cls, path: str | Path, kind: str | None = None) -> Task:
+        """Read a task from a CSV or GeoJSON file.
+
+        Parameters
+        ----------
+        path : str or Path
+            ``.csv``: one ``x,y`` a line (commas, semicolons, tabs or spaces
+            between the two numbers), an optional header line, ``#``
+            comments and blank lines ignored. ``.geojson`` or ``.json``: a
+            Point, MultiPoint, LineString or Polygon, a Feature holding one,
+            or a FeatureCollection of them (all of one kind: any number of
+            points, or one path, or one area).
+        kind : {"points", "path", "area"}, optional
+            What the rows of a CSV file are: points by default (or the kind
+            ftws recorded when it wrote the file). For GeoJSON the geometry
+            decides, and a different ``kind`` is an error.
+
+        Raises
+        ------
+        ValueError
+            For a missing or unreadable file, an unknown file type, a
+            malformed file (naming the line or the feature), or a task that
+            :class:`Task` refuses.
+
+        Examples
+        --------
+        >>> Task.from_file("task.txt")  # doctest: +ELLIPSIS
+        Traceback (most recent call last):
+        ...
+        ValueError: Task file 'task.txt': unknown file type '.txt'; valid types are .csv, ...
+        """
+        name = str(path)
+        suffix = Path(path).suffix.lower()
+        if suffix not in _FILE_TYPES:
+            raise ValueError(
+                f"Task file {name!r}: unknown file type {suffix!r}; "
+                f"valid types are {', '.join(_FILE_TYPES)}"
+            )
+        _check_kind(kind, "kind")
+        try:
+            with open(path, encoding="utf-8-sig") as handle:
+                if suffix == ".csv":
+                    return _task_from_csv(handle, kind, name)
+                text = handle.read()
+        except FileNotFoundError:
+            raise ValueError(f"Task file {name!r} does not exist") from None
+        except (OSError, UnicodeDecodeError) as exc:
+            raise ValueError(f"Task file {name!r} cannot be read: {exc}") from None
+        return cls.from_geojson(text, kind, source=name)
+
+    @classmethod
+    def from_geojson(
+        cls,
+        data: str | bytes | Mapping[str, Any],
+        kind: str | None = None,
+        *,
+        source: str = "GeoJSON",
+    ) -> Task:
+        """Build a task from GeoJSON text or an already parsed GeoJSON object.
+
+        See :meth:`from_file` for what is accepted; ``source`` names the
+        input in error messages.
+
+        Examples
+        --------
+        >>> Task.from_geojson('{"type": "LineString", "coordinates": [[0, 2], [1, 2]]}')
+        Task(kind='path', vertices=2)
+        >>> Task.from_geojson('{"type": "MultiPolygon", "coordinates": []}')  # doctest: +ELLIPSIS
+        Traceback (most recent call last):
+        ...
+        ValueError: GeoJSON: geometry: unsupported type 'MultiPolygon'; valid types are Point, ...
+        """
+        _check_kind(kind, "kind")
+        if isinstance(data, (str, bytes)):
+            try:
+                data = json.loads(data)
+            except json.JSONDecodeError as exc:
+                raise ValueError(f"{source}: not valid JSON ({exc})") from None
+        geometries = list(_geojson_geometries(data, "", source))
+        if not geometries:
+            raise ValueError(f"{source}: no geometry found (an empty FeatureCollection?)")
+        kinds = sorted({_GEOJSON_KIND[t] for t, _, _ in geometries})
+        if len(kinds) > 1:
+            raise ValueError(
+                f"{source}: a task is of one kind, found {' and '.join(kinds)}; "
+                "put each kind in its own file"
+            )
+        found = kinds[0]
+        if kind is not None and kind != found:
+            raise ValueError(
+                f"{source}: kind={kind!r} was asked, but the file holds a {found} task"
+            )
+        if found != "points" and len(geometries) > 1:
+            what = "LineString" if found == "path" else "Polygon"
+            raise ValueError(
+                f"{source}: a {found} task is one {what}, found {len(geometries)}; "
+                "check each as its own task"
+            )
+        counter = [0]
+        if found == "points":
+            rows: list[list[float]] = []
+            for gtype, coords, where in geometries:
+                items = [coords] if gtype == "Point" else _sequence(coords, where, source)
+                rows += [_position(p, where, source, counter) for p in items]
+            return cls(points=np.array(rows, dtype=float).reshape(-1, 2))
+        _, coords, where = geometries[0]
+        if found == "path":
+            line = [_position(p, where, source, counter) for p in _sequence(coords, where, source)]
+            return cls(path=np.array(line, dtype=float).reshape(-1, 2))
+        rings = []
+        for k, ring in enumerate(_sequence(coords, where, source)):
+            at = f"{where}.coordinates[{k}]"
+            pts = [_position(p, at, source, counter) for p in _sequence(ring, at, source)]
+            rings.append(np.array(pts, dtype=float).reshape(-1, 2))
+        if not rings:
+            raise ValueError(f"{source}: {where}: a Polygon needs an outer ring")
+        return cls(area=shapely.Polygon(rings[0], rings[1:]))
+
+    def to_geojson(self) -> dict[str, Any]:
+        """The task as a GeoJSON FeatureCollection of one Feature (plain data).
+
+        Examples
+        --------
+        >>> Task(points=[(1.0, 2.0)]).to_geojson()["features"][0]["geometry"]
+        {'type': 'MultiPoint', 'coordinates': [[1.0, 2.0]]}
+        """
+        if self.kind == "points":
+            geometry = {"type": "MultiPoint", "coordinates": self.xy.tolist()}
+        elif self.kind == "path":
+            geometry = {"type": "LineString", "coordinates": self.xy.tolist()}
+        else:
+            rings = [np.concatenate([r, r[:1]]).tolist() for r in (self.xy, *self.holes)]
+            geometry = {"type": "Polygon", "coordinates": rings}
+        feature = {"type": "Feature", "properties": {"ftws_task": self.kind}, "geometry": geometry}
+        return {"type": "FeatureCollection", "features": [feature]}
+
+    def to_file(self, path: str | Path) -> None:
+        """Write the task as ``.csv`` (points, a path, or an area without holes) or GeoJSON.
+
+        :meth:`from_file` reads it back unchanged: the CSV records the kind
+        in a ``# ftws task: <kind>`` comment, and floats are written exactly.
+
+        Raises
+        ------
+        ValueError
+            For an unknown file type, or an area with holes written as CSV.
+        """
+        name = str(path)
+        suffix = Path(path).suffix.lower()
+        if suffix not in _FILE_TYPES:
+            raise ValueError(
+                f"Task file {name!r}: unknown file type {suffix!r}; "
+                f"valid types are {', '.join(_FILE_TYPES)}"
+            )
+        if suffix == ".csv":
+            if self.holes:
+                raise ValueError(
+                    f"Task file {name!r}: a CSV file holds one ring, and this area has "
+                    f"{len(self.holes)} hole(s); write .geojson instead"
+                )
+            lines = [f"# ftws task: {self.kind}", "x,y"]
+            lines += [f"{x!r},{y!r}" for x, y in self.xy.tolist()]
+            text = "\n".join(lines) + "\n"
+        else:
+            text = json.dumps(self.to_geojson()) + "\n"
+        Path(path).write_text(text, encoding="utf-8")
+
+
+def _check_kind(kind: object, field: str) -> None:
+    if kind is not None and kind not in TASK_KINDS:
+        raise ValueError(f"{field} must be one of {', '.join(TASK_KINDS)}, got {kind!r}")
+
+
+def _task_from_csv(lines: Iterable[str], kind: str | None, source: str) -> Task:
+    rows: list[tuple[float, float]] = []
+    recorded: str | None = None
+    first = True
+    for lineno, raw in enumerate(lines, 1):
+        line = raw.strip()
+        if not line:
+            continue
+        if line.startswith("#"):
+            match = _CSV_KIND.fullmatch(line)
+            if match and first and not rows:
+                recorded = match.group(1)
+                _check_kind(recorded, f"{source} line {lineno}: the recorded task kind")
+            continue
+        fields = _CSV_SPLIT.split(line)
+        try:
+            values = [float(f) for f in fields]
+        except ValueError:
+            if first:  # a header line
+                first = False
+                continue
+            raise ValueError(
+                f"{source} line {lineno}: expected two numbers x,y, got {line!r}"
+            ) from None
+        first = False
+        if len(values) != 2:
+            raise ValueError(
+                f"{source} line {lineno}: expected two numbers x,y, got {len(values)}: {line!r}"
+            )
+        if not (math.isfinite(values[0]) and math.isfinite(values[1])):
+            raise ValueError(f"{source} line {lineno}: coordinates must be finite, got {line!r}")
+        rows.append((values[0], values[1]))
+        if len(rows) > MAX_TASK_POINTS:
+            _check_count(len(rows), source)
+    if not rows:
+        raise ValueError(f"{source}: no points found (expected one x,y line per point)")
+    chosen = kind or recorded or "points"
+    xy = np.array(rows, dtype=float)
+    try:
+        return Task(**{chosen: xy})
+    except ValueError as exc:
+        raise ValueError(f"{source}: {exc}") from None
+
+
+def _sequence(value: object, where: str, source: str) -> list[object]:
+    if not isinstance(value, list):
+        raise ValueError(f"{source}: {where}: expected a list of coordinates, got {value!r:.60}")
+    return value
+
+
+def _position(value: object, where: str, source: str, counter: list[int]) -> list[float]:
+    counter[0] += 1
+    if counter[0] > MAX_TASK_POINTS:
+        _check_count(counter[0], source)
+    ok = (
+        isinstance(value, list)
+        and len(value) == 2
+        and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)
+    )
+    if not ok:
+        raise ValueError(
+            f"{source}: {where}: a position is [x, y] (two numbers), got {value!r:.60}"
+        )
+    return [float(value[0]), float(value[1])]  # type: ignore[index]
+
+
+def _geojson_geometries(obj: object, where: str, source: str) -> Iterable[tuple[str, object, str]]:
+    """Yield ``(type, coordinates, where)`` for every geometry in a GeoJSON object."""
+    if not isinstance(obj, dict) or "type" not in obj:
+        raise ValueError(
+            f"{source}: {where or 'top level'}: expected a GeoJSON object with a 'type'"
+        )
+    gtype = obj["type"]
+    if gtype == "FeatureCollection":
+        features = obj.get("features")
+        if not isinstance(features, list):
+            raise ValueError(f"{source}: {where or 'FeatureCollection'}: 'features' must be a list")
+        for k, feature in enumerate(features):
+            yield from _geojson_geometries(feature, f"features[{k}]", source)
+        return
+    if gtype == "Feature":
+        geometry = obj.get("geometry")
+        at = f"{where}.geometry" if where else "geometry"
+        if geometry is None:
+            raise ValueError(f"{source}: {at}: a Feature needs a geometry, got null")
+        yield from _geojson_geometries(geometry, at, source)
+        return
+    at = where or "geometry"
+    if gtype not in _GEOJSON_KIND:
+        raise ValueError(
+            f"{source}: {at}: unsupported type {gtype!r}; valid types are "
+            f"{', '.join(_GEOJSON_KIND)}"
+        )
+    if "coordinates" not in obj:
+        raise ValueError(f"{source}: {at}: a {gtype} needs 'coordinates'")
+    yield gtype, obj["coordinates"], at
+
+
+# -- the report --------------------------------------------------------------------------
+
+
+@dataclass(frozen=True, eq=False)
+class PointReason:
+    """Why one point of a task is outside WF: the verdicts of :meth:`~ftws.Workspace.explain`.
+
+    Attributes
+    ----------
+    point : (float, float)
+    index : int or None
+        Its row in ``task.vertices``; ``None`` for the deepest point of a
+        stretch of a path or area that leaves WF between vertices.
+    verdicts : mapping of region name to Verdict
+    """
+
+    point: tuple[float, float]
+    index: int | None
+    verdicts: Mapping[str, Verdict]
+
+    @property
+    def reason(self) -> str:
+        """One line: the regions the point misses, and after which lock angles."""
+        wf = self.verdicts[FAILURE_TOLERANT]
+        parts = [wf.reason]
+        for name in REGION_NAMES:
+            verdict = self.verdicts[name]
+            if name != FAILURE_TOLERANT and not verdict.member and name in wf.reason:
+                parts.append(f"{name}: {verdict.reason}")
+        return "; ".join(parts)
+
+
+@dataclass(frozen=True, eq=False)
+class TaskReport:
+    """How a task fares against one design's WF (see :func:`check_task`).
+
+    Attributes
+    ----------
+    task : Task
+    ok : bool
+        The task is failure tolerant: ``inside``, and for a path, every
+        failure of the failure set leaves it followable (``after_failure``).
+    inside : bool
+        The whole task lies in WF: exact for points; for a path or an area,
+        decided by the region polygon within ``chord_error`` plus the exact
+        tests at the vertices.
+    outside_indices : mapping of region name to tuple of int
+        Rows of ``task.vertices`` outside each region, by the exact tests.
+    outside_parts : mapping of region name to shapely geometry
+        What lies outside each region: the points (MultiPoint), or the
+        stretches of the path (lines) or parts of the area (polygons) outside
+        the region's polygon, up to ``chord_error``.
+    margin : float
+        Signed distance from the task to WF's boundary: positive when the
+        task is inside, by that much; negative when part of it is outside, by
+        as much as the farthest part sticks out; ``-inf`` when WF is empty.
+    margin_error : float
+        Bound on the error of ``margin``: the chord error, plus the sampling
+        step used to find how far an outside stretch sticks out.
+    coverage : float or None
+        For an area: the share of its area inside WF (polygon areas; off by at
+        most WF's perimeter within the task times ``chord_error``).
+    chord_error : float
+        Largest distance between a region's polygon and its exact arcs.
+    reasons : tuple of PointReason
+        For points (or vertices) outside WF, in order, then the deepest
+        point of each stretch outside WF: why.
+    unexplained : int
+        Points outside WF left without a reason (beyond :data:`MAX_EXPLAINED`).
+    after_failure : tuple of PathVerdict
+        For a path: one verdict per joint of the failure set (see
+        :func:`ftws.taskpaths.path_after_failure`); empty otherwise.
+    """
+
+    task: Task
+    ok: bool
+    inside: bool
+    outside_indices: Mapping[str, tuple[int, ...]]
+    outside_parts: Mapping[str, shapely.Geometry]
+    margin: float
+    margin_error: float
+    coverage: float | None
+    chord_error: float
+    reasons: tuple[PointReason, ...]
+    unexplained: int
+    after_failure: tuple[PathVerdict, ...]
+
+    def summary(self) -> dict[str, Any]:
+        """The report as plain data, ready for JSON (lock angles in degrees).
+
+        Examples
+        --------
+        >>> import ftws
+        >>> ws = ftws.compute((1, 2, 1), [(-11, 11), (-100, 100), (-150, 150)])
+        >>> report = ws.check_task(Task(points=[(0.0, 2.1), (3.7, 1.3)]))
+        >>> s = report.summary()
+        >>> s["ok"], s["outside"]["WF"]["indices"], s["reasons"][0]["reason"][:22]
+        (False, [1], 'not in W1, W2, W3; W1:')
+        """
+        outside: dict[str, dict[str, Any]] = {}
+        for name in REGION_NAMES:
+            entry: dict[str, Any] = {"indices": list(self.outside_indices[name])}
+            part = self.outside_parts[name]
+            if self.task.kind == "path":
+                entry["length"] = float(part.length)
+            elif self.task.kind == "area":
+                entry["area"] = float(part.area)
+            outside[name] = entry
+        return {
+            "kind": self.task.kind,
+            "vertices": len(self.task.vertices),
+            "ok": self.ok,
+            "inside": self.inside,
+            "margin": self.margin if math.isfinite(self.margin) else None,
+            "margin_error": self.margin_error,
+            "coverage": self.coverage,
+            "chord_error": self.chord_error,
+            "outside": outside,
+            "reasons": [
+                {"point": list(r.point), "index": r.index, "reason": r.reason} for r in self.reasons
+            ],
+            "unexplained": self.unexplained,
+            "after_failure": [_verdict_summary(v) for v in self.after_failure],
+        }
+
+    def describe(self) -> str:
+        """A few lines for a person: the verdict, the margin, what is outside and why."""
+        task = self.task
+        noun = "points" if task.kind == "points" else "vertices"
+        head = f"Task: {task.kind}, {len(task.vertices)} {noun}"
+        if task.kind == "path":
+            head += f", length {task.length:.4g}"
+        lines = [head]
+        margin = "-inf (WF is empty)" if not math.isfinite(self.margin) else f"{self.margin:+.4g}"
+        lines.append(
+            f"Inside WF: {'yes' if self.inside else 'no'} "
+            f"(margin {margin} +- {self.margin_error:.2g}; chord error {self.chord_error:.2g})"
+        )
+        if self.coverage is not None:
+            lines.append(f"Share of the area inside WF: {self.coverage:.2%}")
+        for name in REGION_NAMES:
+            count = len(self.outside_indices[name])
+            part = self.outside_parts[name]
+            extra = ""
+            if task.kind == "path" and part.length > 0:
+                extra = f", {part.length:.4g} of the path's length"
+            elif task.kind == "area" and part.area > 0:
+                extra = f", area {part.area:.4g}"
+            if count or extra:
+                lines.append(f"  outside {name}: {count} {noun}{extra}")
+        for r in self.reasons:
+            label = f"#{r.index}" if r.index is not None else "between vertices"
+            lines.append(f"  ({r.point[0]:.4g}, {r.point[1]:.4g}) {label}: {r.reason}")
+        if self.unexplained:
+            lines.append(f"  ... and {self.unexplained} more points outside WF")
+        for v in self.after_failure:
+            if v.ok:
+                lines.append(
+                    f"After joint {v.joint} locks: the path can be followed at every lock angle"
+                )
+            for b in v.breaks:
+                lo, hi = (math.degrees(a) for a in b.lock_range)
+                lines.append(
+                    f"After joint {v.joint} locks in ({lo:.2f}, {hi:.2f}) deg: the path breaks; "
+                    f"locked at {math.degrees(b.lock_angle):.2f} deg the arm follows it only to "
+                    f"s = {b.s:.4g} of {v.length:.4g}, at ({b.point[0]:.4g}, {b.point[1]:.4g}): "
+                    f"{b.cause}"
+                )
+        lines.append("Failure tolerant: " + ("yes" if self.ok else "no"))
+        return "\n".join(lines)
+
+
+def _verdict_summary(verdict: PathVerdict) -> dict[str, Any]:
+    return {
+        "joint": verdict.joint,
+        "ok": verdict.ok,
+        "length": verdict.length,
+        "breaks": [
+            {
+                "lock_range_deg": [math.degrees(a) for a in b.lock_range],
+                "lock_angle_deg": math.degrees(b.lock_angle),
+                "branch": b.branch,
+                "s": b.s,
+                "point": list(b.point),
+                "cause": b.cause,
+            }
+            for b in verdict.breaks
+        ],
+    }
+
+
+# -- checking ----------------------------------------------------------------------------
+
+
+def _memberships(ws: Workspace, xy: Array) -> dict[str, npt.NDArray[np.bool_]]:
+    """Exact membership of points in every region (WF from its parts, as its definition)."""
+    out = {PRE_FAILURE: ws.contains(PRE_FAILURE, xy)}
+    for joint in (1, 2, 3):
+        name = post_failure_region(joint)
+        out[name] = ws.contains(name, xy)
+    wf = out[PRE_FAILURE].copy()
+    for joint in ws.robot.failures:
+        wf &= out[post_failure_region(joint)]
+    out[FAILURE_TOLERANT] = wf
+    return out
+
+
+def _samples(part: shapely.Geometry, step: float) -> Array:
+    """Points on a line, or on and inside a polygon, at most about ``step`` apart."""
+    edge = shapely.get_coordinates(shapely.segmentize(part, step))
+    if part.geom_type not in ("Polygon", "MultiPolygon"):
+        return edge
+    x0, y0, x1, y1 = part.bounds
+    xs, ys = np.arange(x0, x1 + step, step), np.arange(y0, y1 + step, step)
+    gx, gy = (a.ravel() for a in np.meshgrid(xs, ys))
+    inner = shapely.contains_xy(part, gx, gy)
+    return np.concatenate([edge, np.stack([gx[inner], gy[inner]], axis=1)])
+
+
+def _sample_step(part: shapely.Geometry, chord: float) -> float:
+    if part.geom_type in ("Polygon", "MultiPolygon"):
+        x0, y0, x1, y1 = part.bounds
+        size = math.sqrt(max((x1 - x0) * (y1 - y0), 0.0) / _DEPTH_SAMPLES)
+        size = max(size, part.length / _DEPTH_SAMPLES)
+    else:
+        size = part.length / _DEPTH_SAMPLES
+    return max(chord, size)
+
+
+def _outside_stretches(
+    ws: Workspace, name: str, task: Task, chord: float
+) -> tuple[list[shapely.Geometry], list[tuple[float, Array]], float]:
+    """The parts of a path or area outside region ``name``, how deep, and the sampling step.
+
+    A part that leaves the polygon by more than the chord error is outside
+    the exact region; a shallower one counts only if the exact test fails at
+    its deepest point. Returns the parts, ``(depth, deepest point)`` for
+    each, and the largest sampling step used.
+    """
+    region = ws.geometry(name)
+    geom = task.geometry
+    diff = geom if region.is_empty else shapely.difference(geom, region)
+    dim = 1 if task.kind == "path" else 2
+    parts = [
+        p for p in shapely.get_parts(diff) if not p.is_empty and shapely.get_dimensions(p) == dim
+    ]
+    kept: list[shapely.Geometry] = []
+    depths: list[tuple[float, Array]] = []
+    worst_step = 0.0
+    for part in parts:
+        step = _sample_step(part, chord)
+        pts = _samples(part, step)
+        if region.is_empty:
+            depth, deepest = math.inf, pts[0]
+        else:
+            dist = shapely.distance(shapely.points(pts), region)
+            k = int(np.argmax(dist))
+            depth, deepest = float(dist[k]), pts[k]
+        if depth <= chord and ws.contains(name, deepest[None])[0]:
+            continue
+        kept.append(part)
+        depths.append((depth, deepest))
+        worst_step = max(worst_step, step)
+    return kept, depths, worst_step
+
+
+def _empty_like(kind: str) -> shapely.Geometry:
+    if kind == "points":
+        return shapely.MultiPoint()
+    if kind == "path":
+        return shapely.MultiLineString()
+    return shapely.MultiPolygon()
+
+
+def check_task(ws: Workspace, task: Task, *, after_failure: bool = True) -> TaskReport:
+    """Check a task against a design's failure-tolerant workspace WF.
+
+    Parameters
+    ----------
+    ws : Workspace
+        The design (``ftws.compute(...)``).
+    task : Task
+    after_failure : bool
+        For a path, also decide whether the healthy joints can follow it
+        after each joint of the failure set locks (exact; see
+        :func:`ftws.taskpaths.path_after_failure`).
+
+    Returns
+    -------
+    TaskReport
+
+    Raises
+    ------
+    TypeError
+        When ``task`` is not a :class:`Task`.
+
+    Examples
+    --------
+    >>> import ftws
+    >>> ws = ftws.compute((1, 2, 1), [(-11, 11), (-100, 100), (-150, 150)])
+    >>> report = check_task(ws, Task(points=[(0.0, 2.1)]))
+    >>> report.ok, report.margin > 0
+    (True, True)
+    >>> check_task(ws, [(0.0, 2.1)])
+    Traceback (most recent call last):
+    ...
+    TypeError: check_task takes a Task (ftws.Task(points=...), path=... or area=...), got list
+    """
+    if not isinstance(task, Task):
+        raise TypeError(
+            "check_task takes a Task (ftws.Task(points=...), path=... or area=...), "
+            f"got {type(task).__name__}"
+        )
+    chord = float(ws.max_error)
+    verts = task.vertices
+    member = _memberships(ws, verts)
+    wf_inside = member[FAILURE_TOLERANT]
+    indices = {n: tuple(np.flatnonzero(~member[n]).tolist()) for n in REGION_NAMES}
+    wf_geom = ws.geometry(FAILURE_TOLERANT)
+    wf_edge = wf_geom.boundary
+    explain_points: list[tuple[int | None, Array]] = [
+        (int(k), verts[k]) for k in indices[FAILURE_TOLERANT]
+    ]
+    margin_error = chord
+    coverage: float | None = None
+
+    def edge_distance(xy: Array) -> Array:
+        if wf_geom.is_empty:
+            return np.full(len(xy), math.inf)
+        return shapely.distance(shapely.points(xy), wf_edge)
+
+    if task.kind == "points":
+        parts = {
+            n: shapely.multipoints(verts[~member[n]]) if indices[n] else _empty_like("points")
+            for n in REGION_NAMES
+        }
+        inside = bool(np.all(wf_inside))
+        dist = edge_distance(verts)
+        margin = float(np.min(np.where(wf_inside, dist, -dist)))
+    else:
+        parts = {}
+        wf_depths: list[tuple[float, Array]] = []
+        for name in REGION_NAMES:
+            kept, depths, step = _outside_stretches(ws, name, task, chord)
+            parts[name] = shapely.union_all(kept) if kept else _empty_like(task.kind)
+            if name == FAILURE_TOLERANT:
+                wf_depths = depths
+                margin_error = chord + step
+        inside = not indices[FAILURE_TOLERANT] and not wf_depths
+        if inside:
+            margin = float(shapely.distance(task.geometry, wf_edge))
+        elif wf_geom.is_empty:
+            margin = -math.inf
+        else:
+            out_vertices = verts[list(indices[FAILURE_TOLERANT])]
+            sticks_out = [d for d, _ in wf_depths] + edge_distance(out_vertices).tolist()
+            margin = -max(sticks_out)
+        explain_points += [(None, deepest) for _, deepest in wf_depths]
+        if task.kind == "area":
+            geom = task.geometry
+            inter = 0.0 if wf_geom.is_empty else shapely.intersection(geom, wf_geom).area
+            coverage = float(inter / geom.area)
+    reasons = tuple(
+        PointReason(
+            point=(float(xy[0]), float(xy[1])),
+            index=index,
+            verdicts=MappingProxyType(ws.explain(xy)),
+        )
+        for index, xy in explain_points[:MAX_EXPLAINED]
+    )
+    verdicts: tuple[PathVerdict, ...] = ()
+    if task.kind == "path" and after_failure:
+        verdicts = path_after_failure(ws.robot, task.xy)
+    return TaskReport(
+        task=task,
+        ok=bool(inside and all(v.ok for v in verdicts)),
+        inside=bool(inside),
+        outside_indices=MappingProxyType(indices),
+        outside_parts=MappingProxyType(parts),
+        margin=margin,
+        margin_error=margin_error,
+        coverage=coverage,
+        chord_error=chord,
+        reasons=reasons,
+        unexplained=max(0, len(explain_points) - MAX_EXPLAINED),
+        after_failure=verdicts,
+    )

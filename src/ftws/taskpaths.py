@@ -20,30 +20,32 @@ one branch (a lock at the first vertex leaves all of it to follow). Without
 physical limits both branches are usable wherever the point is reachable, and
 the definition reduces to the pointwise one: the path lies in ``W_i``.
 
-Exact computation. For one segment ``[p, q]`` and one branch, the verdict
-"usable along the segment" can change with ``theta`` only where the bad set
-of the branch meets the segment in a new way. That set is bounded by arcs of
-*critical circles*: the annulus boundary and, per healthy joint ``j`` and per
-limit ``b_j``, the locus where the 2R's joint ``j`` equals ``b_j`` (a circle:
-fix two joints of a 3R arm and the tip runs on a circle). Every such circle
-has centre ``c0 + c1 e(theta)`` and radius ``|k + |g0 + g1 e(theta)||`` (one
-of the two moves), so each of these events solves ``cos(theta - phi) = c``:
+Exact computation. For one branch at one ``theta`` the usable set is an
+intersection of constraint regions: the annulus, and for each healthy joint
+``j`` the set where the branch's ``q_j`` lies in ``B_j``. Inside the annulus
+each constraint region is bounded by arcs of *critical circles*: the locus
+where the 2R's joint ``j`` equals a limit ``b_j`` is a circle (fix two joints
+of a 3R arm and the tip runs on a circle). A segment stays inside an
+intersection exactly when it stays inside each region, so for one segment the
+verdict "usable along the segment" can change with ``theta`` only when
 
-1. an end of the segment lies on a critical circle;
-2. the segment's line is tangent to a critical circle (the contact point on
-   the segment);
-3. the segment's line passes through a corner of the bad set where two limit
-   circles meet: the tip of the configuration with ``q_i = theta`` and both
-   healthy joints at limits, ``c0 + c1 e(theta)`` again.
+1. an end of the segment crosses a critical circle, or
+2. the segment becomes tangent to a critical circle (the contact point on
+   the segment),
 
-(Where a limit circle meets the annulus boundary needs no event: a segment
-passing there crosses the annulus boundary, so nearby lock angles leave part
-of it out of reach for both branches.) Between consecutive events the verdict
-is constant and the set of good ``theta`` is closed, so one sample of every
-sub-interval decides, as :mod:`ftws.membership` does for points. At one
-``theta`` the verdict itself is exact: the segment is cut where it crosses
-the critical circles (a quadratic each) and the middle of every piece is
-tested with the closed-form inverse.
+or when an end of a limit arc (always on the annulus boundary) crosses the
+segment; but then the segment crosses the annulus boundary, so for nearby
+lock angles part of it is out of reach for both branches and the verdict
+stays "not usable". Corners where two constraints meet need no event of
+their own. Every critical circle has centre ``c0 + c1 e(theta)`` and radius
+``|k + |g0 + g1 e(theta)||`` (one of the two moves), so each event solves
+``cos(theta - phi) = c`` in closed form. Between consecutive events the
+verdict is constant and the set of good ``theta`` is closed, so one sample of
+every sub-interval decides, as :mod:`ftws.membership` does for points; the
+path's verdict at ``theta`` is then "some branch is usable on every segment".
+At one ``theta`` the verdict itself is exact: the segment is cut where it
+crosses the critical circles (a quadratic each) and the middle of every
+piece is tested with the closed-form inverse.
 
 Angles are in radians and lengths in the units of the link lengths. Paths
 are arrays of vertices, shape ``(N, 2)``. The verdicts are exact up to
@@ -76,7 +78,7 @@ Stretch = tuple[float, float]
 #: Slack on ``|c| <= 1`` when solving ``cos(theta - phi) = c``: a double root
 #: (a tangency) pushed just past 1 by rounding is kept. Extra events are safe.
 _ROOT_SLACK = 1e-9
-#: A tangency or corner counts as on the segment within this fraction of it.
+#: A tangency counts as on the segment within this fraction of it.
 _ON_SEGMENT_SLACK = 1e-9
 #: Points evaluated at once (bounds the memory of the vectorised tests).
 _CHUNK = 1 << 18
@@ -196,24 +198,6 @@ def _circles(links: Sequence[float], locked: int, ranges: Sequence[JointLimits])
     return out
 
 
-def _corners(
-    links: Sequence[float], locked: int, ranges: Sequence[JointLimits]
-) -> list[tuple[complex, complex]]:
-    """Tips ``x0 + x1 e(theta)`` of the configurations with both healthy joints at limits."""
-    l1, l2, l3 = (float(v) for v in links)
-    j, k = (m for m in (1, 2, 3) if m != locked)
-    out = []
-    for bj in ranges[j - 1].ends():
-        for bk in ranges[k - 1].ends():
-            if locked == 1:  # f(theta, b2, b3) = e(theta) (l1 + l2 e(b2) + l3 e(b2 + b3))
-                out.append((0j, l1 + l2 * _e(bj) + l3 * _e(bj + bk)))
-            elif locked == 2:  # f(b1, theta, b3)
-                out.append((l1 * _e(bj), _e(bj) * (l2 + l3 * _e(bk))))
-            else:  # f(b1, b2, theta)
-                out.append((l1 * _e(bj) + l2 * _e(bj + bk), l3 * _e(bj + bk)))
-    return out
-
-
 # -- events: closed-form lock angles where a segment's verdict may change ------------
 
 
@@ -283,24 +267,13 @@ def _tangent_events(circle: _Circle, p: Complex, v: Complex) -> Array:
     return np.where(foot[:, None], roots, np.nan)
 
 
-def _corner_events(x0: complex, x1: complex, p: Complex, v: Complex) -> Array:
-    """Lock angles where the corner ``x0 + x1 e(theta)`` lies on the segment, (K, 2)."""
-    n = 1j * v / np.abs(v)
-    roots = _re_roots(np.conj(n) * x1, np.real(np.conj(n) * p) - np.real(np.conj(n) * x0))
-    corner = x0 + x1 * np.exp(1j * np.nan_to_num(roots))
-    return np.where(_on_segment(_param(p[:, None], v[:, None], corner)), roots, np.nan)
-
-
-def _segment_events(
-    circles: list[_Circle], corners: list[tuple[complex, complex]], vertices: Complex
-) -> Array:
+def _segment_events(circles: list[_Circle], vertices: Complex) -> Array:
     """All event angles of every segment of the polyline, shape (K, M), NaN padded."""
     p, v = vertices[:-1], np.diff(vertices)
     at_vertex = [_vertex_events(c, vertices) for c in circles]
     ends = np.concatenate(at_vertex, axis=1) if at_vertex else np.empty((len(vertices), 0))
     out = [ends[:-1], ends[1:]]
     out += [_tangent_events(c, p, v) for c in circles]
-    out += [_corner_events(x0, x1, p, v) for x0, x1 in corners]
     return np.concatenate(out, axis=1)
 
 
@@ -463,9 +436,8 @@ def _failing_intervals(
 ) -> tuple[list[tuple[float, float, float]], int]:
     """Failing lock-angle offsets from ``interval.lower``: ``(lo, hi, sample)``; and a count."""
     circles = _circles(links, locked, ranges)
-    corners = _corners(links, locked, ranges)
     span = interval.span
-    events = interval_offset(_segment_events(circles, corners, vertices), interval.lower)
+    events = interval_offset(_segment_events(circles, vertices), interval.lower)
     events = np.where((events > 0) & (events < span), events, np.nan)
     n_seg = len(vertices) - 1
     cuts = np.concatenate([np.zeros((n_seg, 1)), events, np.full((n_seg, 1), span)], axis=1)
@@ -604,8 +576,9 @@ def path_after_failure(
     arm is usable along the whole path (changing branch would pass through
     the 2R's singularity, off the path). The answer is exact: it is decided
     on the sub-intervals of ``A_i`` between closed-form events (a vertex on a
-    critical circle, a segment tangent to one, a segment through a corner of
-    two limit circles), one sample each. Without physical limits it is the
+    critical circle, a segment tangent to one), one sample each. The module
+    docstring gives the definition and why these events suffice. Without
+    physical limits it is the
     pointwise answer: the path lies in ``W_i``.
 
     Parameters

@@ -172,8 +172,8 @@ def sampling_band(robot: Robot, samples: int) -> float:
     return robot.reach * h
 
 
-def _healthy_solutions(robot: Robot, held: int, theta: Array, x: float, y: float):
-    """Both elbow solutions of the healthy joints with joint ``held`` at ``theta``: (2, K) each."""
+def _healthy_solutions(robot: Robot, held: int, theta: Array, x: Array, y: Array):
+    """Both elbow solutions of the healthy joints, joint ``held`` at ``theta``: (2, ...) each."""
     l1, l2, l3 = robot.links
     if held == 1:
         first, second, ok = _two_link(
@@ -183,10 +183,10 @@ def _healthy_solutions(robot: Robot, held: int, theta: Array, x: float, y: float
     if held == 2:
         sx, sy = l1 + l2 * np.cos(theta), l2 * np.sin(theta)
         phi = np.arctan2(sy, sx)
-        first, second, ok = _two_link(np.hypot(sx, sy), l3, np.asarray(x), np.asarray(y))
+        first, second, ok = _two_link(np.hypot(sx, sy), l3, x + 0 * theta, y + 0 * theta)
         return first - phi, second + phi - theta, ok, (0, 2)
     tx, ty = l2 + l3 * np.cos(theta), l3 * np.sin(theta)
-    first, second, ok = _two_link(np.asarray(l1), np.hypot(tx, ty), np.asarray(x), np.asarray(y))
+    first, second, ok = _two_link(np.asarray(l1), np.hypot(tx, ty), x + 0 * theta, y + 0 * theta)
     return first, second - np.arctan2(ty, tx), ok, (0, 1)
 
 
@@ -251,20 +251,23 @@ def reference_path(
     def wrap(d: Array) -> Array:
         return (d + math.pi) % (2 * math.pi) - math.pi
 
-    qa, qb, ok, idx = _healthy_solutions(robot, joint, theta, *pts_all[0])
+    # Every solution at every (point, lock angle) at once: (2, M, K); then trace.
+    qa, qb, ok, idx = _healthy_solutions(
+        robot, joint, theta[None, :], pts_all[:, :1], pts_all[:, 1:]
+    )
+    usable = ok[None] & inside(qa, qb, idx)
+    cols = np.arange(samples)
     best = np.full(samples, -1)
     followable = np.zeros(samples, dtype=bool)
     for start in (0, 1):
-        prev_a, prev_b = qa[start], qb[start]
-        alive = ok & inside(prev_a, prev_b, idx)
+        prev_a, prev_b = qa[start, 0], qb[start, 0]
+        alive = usable[start, 0].copy()
         last = np.where(alive, 0, -1)
         for m in range(1, len(pts_all)):
-            na, nb, okm, _ = _healthy_solutions(robot, joint, theta, *pts_all[m])
-            dist = wrap(na - prev_a) ** 2 + wrap(nb - prev_b) ** 2
+            dist = wrap(qa[:, m] - prev_a) ** 2 + wrap(qb[:, m] - prev_b) ** 2
             pick = np.argmin(np.where(np.isnan(dist), np.inf, dist), axis=0)
-            cols = np.arange(samples)
-            prev_a, prev_b = na[pick, cols], nb[pick, cols]
-            alive &= okm & inside(prev_a, prev_b, idx)
+            prev_a, prev_b = qa[pick, m, cols], qb[pick, m, cols]
+            alive &= usable[pick, m, cols]
             last = np.where(alive, m, last)
         best = np.maximum(best, last)
         followable |= alive

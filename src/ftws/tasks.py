@@ -80,10 +80,10 @@ def _as_coordinates(value: object, field: str) -> Array:
         raise ValueError(f"{field} must be an (N, 2) array of numbers, got {value!r}") from None
     if xy.ndim == 1 and xy.shape == (2,) and field == "Task.points":
         xy = xy[None]
+    if xy.size == 0:
+        raise ValueError(f"{field} is empty: a task needs at least one point")
     if xy.ndim != 2 or xy.shape[1] != 2:
         raise ValueError(f"{field} must have shape (N, 2), got shape {xy.shape}")
-    if len(xy) == 0:
-        raise ValueError(f"{field} is empty: a task needs at least one point")
     _check_count(len(xy), field)
     finite = np.all(np.isfinite(xy), axis=1)
     if not np.all(finite):
@@ -157,13 +157,15 @@ def _area_from(value: object) -> tuple[Array, tuple[Array, ...]]:
     if len(exterior) < 3:
         raise ValueError(f"Task.area needs at least 3 vertices, got {len(exterior)}")
     polygon = shapely.Polygon(exterior, holes)
+    rel = exterior - exterior[0]
+    cross = rel[1:, 0] * rel[:-1, 1] - rel[1:, 1] * rel[:-1, 0]
+    if not np.any(cross != 0):
+        raise ValueError("Task.area has zero area (its vertices are collinear)")
     if not polygon.is_valid:
         raise ValueError(
             f"Task.area must be a simple polygon (no self-crossing edges), "
             f"got: {shapely.is_valid_reason(polygon)}"
         )
-    if not polygon.area > 0:
-        raise ValueError("Task.area has zero area (its vertices are collinear)")
     return exterior, tuple(holes)
 
 

@@ -122,10 +122,24 @@ def test_path_crossing_the_annulus(annulus: ftws.Workspace) -> None:
     )
     assert report.outside_indices["WF"] == (0, 1)
     assert report.margin == pytest.approx(-(3.5 - R_OUT), abs=report.margin_error)
-    # reasons: the two vertices, then the deepest point of each stretch outside
-    assert [r.index for r in report.reasons] == [0, 1, None, None]
+    # reasons: the two vertices (each also the deepest point of its stretch outside)
+    assert [r.index for r in report.reasons] == [0, 1]
     (joint3,) = report.after_failure
     assert joint3.joint == 3 and not joint3.ok
+
+
+def test_path_through_the_hole_between_inside_vertices(annulus: ftws.Workspace) -> None:
+    # Both vertices are in WF; the chord between them crosses WF's hole, the unit disc.
+    report = annulus.check_task(Task(path=[(-1.5, 0.2), (1.5, 0.2)]))
+    assert not report.inside and report.outside_indices["WF"] == ()
+    half = math.sqrt(1 - 0.2**2)
+    assert report.outside_parts["WF"].length == pytest.approx(2 * half, abs=2 * annulus.max_error)
+    (why,) = report.reasons  # the deepest point of the stretch, near (0, 0.2)
+    assert why.index is None and why.point[1] == 0.2
+    # its depth (not its place: the depth is flat there) is within the margin's error
+    assert 1 - math.hypot(*why.point) == pytest.approx(0.8, abs=report.margin_error)
+    assert why.verdicts["WF"].reason == "not in W0, W3"  # W0's hole has radius 2 cos 5 - 1
+    assert report.margin == pytest.approx(-(1 - 0.2), abs=report.margin_error)
 
 
 def test_path_inside_the_annulus(annulus: ftws.Workspace) -> None:

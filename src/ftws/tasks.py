@@ -689,7 +689,8 @@ class TaskReport:
             elif task.kind == "area" and part.area > 0:
                 extra = f", area {part.area:.4g}"
             if count or extra:
-                lines.append(f"  outside {name}: {count} {noun}{extra}")
+                what = noun if count != 1 else noun[:-1] if task.kind == "points" else "vertex"
+                lines.append(f"  outside {name}: {count} {what}{extra}")
         for r in self.reasons:
             label = f"#{r.index}" if r.index is not None else "between vertices"
             lines.append(f"  ({r.point[0]:.4g}, {r.point[1]:.4g}) {label}: {r.reason}")
@@ -897,7 +898,12 @@ def check_task(ws: Workspace, task: Task, *, after_failure: bool = True) -> Task
             out_vertices = verts[list(indices[FAILURE_TOLERANT])]
             sticks_out = [d for d, _ in wf_depths] + edge_distance(out_vertices).tolist()
             margin = -max(sticks_out)
-        explain_points += [(None, deepest) for _, deepest in wf_depths]
+        # The deepest point of a stretch is often one of its vertices: explain it once.
+        explain_points += [
+            (None, deepest)
+            for _, deepest in wf_depths
+            if not np.any(np.all(verts == deepest, axis=1))
+        ]
         if task.kind == "area":
             geom = task.geometry
             inter = 0.0 if wf_geom.is_empty else shapely.intersection(geom, wf_geom).area

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import importlib.util
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -307,3 +309,18 @@ def test_bad_joint_and_angle_are_refused() -> None:
         path_after_failure(BREAKING, BREAKING_PATH, [4])
     with pytest.raises(ValueError, match="theta must be a finite angle"):
         branch_stretches(BREAKING, BREAKING_PATH, 3, math.inf)
+
+
+def test_the_docs_figure_script_draws_the_breaking_path(tmp_path: Path) -> None:
+    script = Path(__file__).resolve().parents[1] / "docs" / "tasks_figure.py"
+    spec = importlib.util.spec_from_file_location("tasks_figure", script)
+    assert spec is not None and spec.loader is not None
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    np.testing.assert_array_equal(module.PATH, BREAKING_PATH)  # the same constructed case
+    out = module.main(tmp_path)
+    png = (tmp_path / "tasks_path_after_failure.png").read_bytes()
+    assert png.startswith(b"\x89PNG\r\n\x1a\n")
+    assert out["inside"] and not out["ok"]
+    (joint3,) = out["breaks"]
+    np.testing.assert_allclose(joint3["breaks"][0]["lock_range_deg"], [20.0, 40.0], atol=1e-9)

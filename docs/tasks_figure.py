@@ -17,6 +17,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+from shapely.ops import substring
 
 import ftws
 from ftws.export import plot_workspace
@@ -37,21 +38,6 @@ BRANCH_COLORS = ("#332288", "#DDAA33")  # elbow angle >= 0, <= 0 (not a region c
 BREAK_COLOR = "#C00000"
 
 
-def _point_at(path: np.ndarray, s: float) -> np.ndarray:
-    seg = np.hypot(*np.diff(path, axis=0).T)
-    start = np.concatenate([[0.0], np.cumsum(seg)])
-    k = min(int(np.searchsorted(start, s, side="right")) - 1, len(seg) - 1)
-    return path[k] + (path[k + 1] - path[k]) * (s - start[k]) / seg[k]
-
-
-def _stretch_xy(path: np.ndarray, s0: float, s1: float) -> np.ndarray:
-    """Points of the path between arc lengths s0 and s1 (its vertices in between)."""
-    seg = np.hypot(*np.diff(path, axis=0).T)
-    start = np.concatenate([[0.0], np.cumsum(seg)])
-    inner = [path[k] for k in range(len(path)) if s0 < start[k] < s1]
-    return np.array([_point_at(path, s0), *inner, _point_at(path, s1)])
-
-
 def main(out_dir: str | Path = "docs") -> dict[str, object]:
     """Check the path, draw the two panels, write the PNG; return the verdict as data."""
     from matplotlib.colors import ListedColormap
@@ -60,7 +46,8 @@ def main(out_dir: str | Path = "docs") -> dict[str, object]:
     from matplotlib.patches import Patch
 
     ws = ftws.compute(LINKS, ARTIFICIAL_DEG, PHYSICAL_DEG, FAILURES)
-    report = ws.check_task(ftws.Task(path=PATH))
+    task = ftws.Task(path=PATH)
+    report = ws.check_task(task)
     (verdict,) = report.after_failure
     brk = verdict.breaks[0]
     print(report.describe())
@@ -82,7 +69,8 @@ def main(out_dir: str | Path = "docs") -> dict[str, object]:
     labels = [t.get_text() for t in regions.get_texts()] if regions is not None else []
     for b, stretches in enumerate(brk.stretches):
         for s0, s1 in stretches:
-            ax.plot(*_stretch_xy(PATH, s0, s1).T, color=BRANCH_COLORS[b], lw=9, alpha=0.9, zorder=4)
+            piece = substring(task.geometry, s0, s1)  # arc lengths -> the stretch
+            ax.plot(*np.asarray(piece.coords).T, color=BRANCH_COLORS[b], lw=9, alpha=0.9, zorder=4)
         handles.append(Line2D([], [], color=BRANCH_COLORS[b], lw=6))
         labels.append(f"branch {b} ({BRANCHES[b]}) cannot follow")
     (line,) = ax.plot(*PATH.T, color="black", lw=2.0, zorder=5)

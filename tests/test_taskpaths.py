@@ -9,12 +9,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 import shapely
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import ftws
 from ftws.membership import in_wi
 from ftws.reference import reference_path
 from ftws.robot import Robot
 from ftws.taskpaths import branch_stretches, path_after_failure
+
+from ._helpers import random_robots
 
 # A path inside WF, point by point, that breaks after joint 3 locks (constructed).
 # L = [1, 1, 1], B1 = [-60, 60] deg, joint 3 fails with A3 = [20, 55] deg. With q3
@@ -243,6 +247,39 @@ def _point_at(path: np.ndarray, s: float) -> np.ndarray:
     start = np.concatenate([[0.0], np.cumsum(seg)])
     k = min(int(np.searchsorted(start, s, side="right")) - 1, len(seg) - 1)
     return path[k] + (path[k + 1] - path[k]) * (s - start[k]) / seg[k]
+
+
+def _locked_at(robot: Robot, joint: int, theta: float) -> Robot:
+    """The same robot with A_joint shrunk to the one angle theta (radians)."""
+    art = [(a.lower, a.upper) for a in robot.artificial]
+    art[joint - 1] = (theta, theta)
+    phys = [None if b is None else (b.lower, b.upper) for b in robot.physical]
+    return Robot.from_radians(robot.links, art, phys, robot.failures)
+
+
+@settings(deadline=None, max_examples=25)
+@given(
+    robot=random_robots(physical=True),
+    ends=st.lists(st.floats(-1.0, 1.0, allow_nan=False), min_size=6, max_size=6),
+)
+def test_every_break_is_confirmed_by_the_brute_force(robot: Robot, ends: list[float]) -> None:
+    # Degenerate robots included (equal links, l2 = l3, full circles, tiny ranges).
+    path = 0.8 * robot.reach * np.array(ends).reshape(3, 2)
+    if np.min(np.hypot(*np.diff(path, axis=0).T)) < 1e-3 * robot.reach:
+        return
+    spacing = float(np.hypot(*np.diff(path, axis=0).T).sum()) / 2000
+    for verdict in path_after_failure(robot, path, [1, 2, 3]):
+        if verdict.ok:  # followable at every lock angle, so reachable: in W_i
+            assert in_wi(robot, verdict.joint, densify(path, 100)).all()
+            continue
+        brk = verdict.breaks[0]
+        assert all(brk.stretches)  # both branches fail somewhere at the break's angle
+        # The brute force locked at the same angle sees the path break, unless a
+        # branch's unusable stretches are all shorter than its path samples' spacing.
+        if min(max(b - a for a, b in st_) for st_ in brk.stretches) > 2 * spacing:
+            locked = _locked_at(robot, verdict.joint, brk.lock_angle)
+            _, ok, _ = reference_path(locked, path, verdict.joint, samples=1, spacing=spacing)
+            assert not ok[0]
 
 
 # -- lock ranges: a single angle, the full circle --------------------------------------

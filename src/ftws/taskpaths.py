@@ -205,8 +205,8 @@ def _re_roots(w: Complex, c: Array) -> Array:
     """Solutions ``theta`` of ``Re(w e^{i theta}) = c``, shape (..., 2), NaN where none."""
     w, c = np.broadcast_arrays(np.asarray(w, dtype=complex), np.asarray(c, dtype=float))
     aw = np.abs(w)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        ratio = c / aw
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        ratio = c / aw  # huge or NaN where |w| is tiny: no root there
     ok = (aw > 0) & np.isfinite(ratio) & (np.abs(ratio) <= 1.0 + _ROOT_SLACK)
     d = np.arccos(np.clip(np.where(ok, ratio, 0.0), -1.0, 1.0))
     base = -np.angle(w)

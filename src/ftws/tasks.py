@@ -16,15 +16,15 @@ returns a :class:`TaskReport`:
 
 Coordinates are in the units of the link lengths; lock angles are radians in
 the records and degrees only in :meth:`TaskReport.summary` and
-:meth:`TaskReport.describe`, which are for people and files.
+:meth:`TaskReport.describe`, which are for people and files. The file
+formats (CSV, GeoJSON) live in :mod:`ftws.taskfiles`.
 """
 
 from __future__ import annotations
 
 import json
 import math
-import re
-from collections.abc import Iterable, Mapping
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from types import MappingProxyType
@@ -35,6 +35,17 @@ import numpy.typing as npt
 import shapely
 
 from .names import FAILURE_TOLERANT, PRE_FAILURE, REGION_NAMES, post_failure_region
+from .taskfiles import (
+    MAX_TASK_POINTS,
+    TASK_KINDS,
+    check_file_type,
+    check_kind,
+    check_size,
+    csv_text,
+    geojson_from_rings,
+    read_csv,
+    read_geojson,
+)
 from .taskpaths import PathVerdict, path_after_failure
 
 if TYPE_CHECKING:
@@ -52,21 +63,11 @@ __all__ = [
 
 Array = npt.NDArray[np.float64]
 
-#: The largest task: points, path vertices or area ring vertices in all.
-MAX_TASK_POINTS = 100_000
 #: At most this many points outside WF get an :meth:`~ftws.Workspace.explain` reason
 #: (each costs a few milliseconds); the rest are counted in ``TaskReport.unexplained``.
 MAX_EXPLAINED = 1000
-#: The kinds of task.
-TASK_KINDS = ("points", "path", "area")
-#: File types :meth:`Task.from_file` reads and :meth:`Task.to_file` writes.
-_FILE_TYPES = (".csv", ".geojson", ".json")
 #: Samples per stretch outside a region when measuring how far it sticks out.
 _DEPTH_SAMPLES = 1000
-#: The comment line that records a task's kind in the CSV files ftws writes.
-_CSV_KIND = re.compile(r"#\s*ftws task\s*:\s*(\S+)\s*")
-_CSV_SPLIT = re.compile(r"\s*[,;\t]\s*|\s+")
-_GEOJSON_KIND = {"Point": "points", "MultiPoint": "points", "LineString": "path", "Polygon": "area"}
 
 
 # -- input checks ----------------------------------------------------------------------
@@ -84,7 +85,7 @@ def _as_coordinates(value: object, field: str) -> Array:
         raise ValueError(f"{field} is empty: a task needs at least one point")
     if xy.ndim != 2 or xy.shape[1] != 2:
         raise ValueError(f"{field} must have shape (N, 2), got shape {xy.shape}")
-    _check_count(len(xy), field)
+    check_size(len(xy), field)
     finite = np.all(np.isfinite(xy), axis=1)
     if not np.all(finite):
         row = int(np.flatnonzero(~finite)[0])
@@ -92,14 +93,6 @@ def _as_coordinates(value: object, field: str) -> Array:
             f"{field}: coordinates must be finite numbers, got {xy[row].tolist()} in row {row}"
         )
     return xy
-
-
-def _check_count(count: int, field: str) -> None:
-    if count > MAX_TASK_POINTS:
-        raise ValueError(
-            f"{field}: a task has at most {MAX_TASK_POINTS} points (MAX_TASK_POINTS), "
-            f"got {count}; split it into several tasks"
-        )
 
 
 def _geometry_types(value: object) -> str | None:
@@ -153,7 +146,7 @@ def _area_from(value: object) -> tuple[Array, tuple[Array, ...]]:
             )
     else:
         exterior = _ring(_as_coordinates(value, "Task.area"))
-    _check_count(len(exterior) + sum(len(h) for h in holes), "Task.area")
+    check_size(len(exterior) + sum(len(h) for h in holes), "Task.area")
     if len(exterior) < 3:
         raise ValueError(f"Task.area needs at least 3 vertices, got {len(exterior)}")
     polygon = shapely.Polygon(exterior, holes)
@@ -301,17 +294,16 @@ class Task:
         ValueError: Task file 'task.txt': unknown file type '.txt'; valid types are .csv, ...
         """
         name = str(path)
-        suffix = Path(path).suffix.lower()
-        if suffix not in _FILE_TYPES:
-            raise ValueError(
-                f"Task file {name!r}: unknown file type {suffix!r}; "
-                f"valid types are {', '.join(_FILE_TYPES)}"
-            )
-        _check_kind(kind, "kind")
+        suffix = check_file_type(path)
+        check_kind(kind, "kind")
         try:
             with open(path, encoding="utf-8-sig") as handle:
                 if suffix == ".csv":
-                    return _task_from_csv(handle, kind, name)
+                    xy, recorded = read_csv(handle, name)
+                    try:
+                        return cls(**{kind or recorded or "points": xy})
+                    except ValueError as exc:
+                        raise ValueError(f"{name}: {exc}") from None
                 text = handle.read()
         except FileNotFoundError:
             raise ValueError(f"Task file {name!r} does not exist") from None
@@ -341,51 +333,10 @@ class Task:
         ...
         ValueError: GeoJSON: geometry: unsupported type 'MultiPolygon'; valid types are Point, ...
         """
-        _check_kind(kind, "kind")
-        if isinstance(data, (str, bytes)):
-            try:
-                data = json.loads(data)
-            except json.JSONDecodeError as exc:
-                raise ValueError(f"{source}: not valid JSON ({exc})") from None
-        geometries = list(_geojson_geometries(data, "", source))
-        if not geometries:
-            raise ValueError(f"{source}: no geometry found (an empty FeatureCollection?)")
-        kinds = sorted({_GEOJSON_KIND[t] for t, _, _ in geometries})
-        if len(kinds) > 1:
-            raise ValueError(
-                f"{source}: a task is of one kind, found {' and '.join(kinds)}; "
-                "put each kind in its own file"
-            )
-        found = kinds[0]
-        if kind is not None and kind != found:
-            raise ValueError(
-                f"{source}: kind={kind!r} was asked, but the file holds a {found} task"
-            )
-        if found != "points" and len(geometries) > 1:
-            what = "LineString" if found == "path" else "Polygon"
-            raise ValueError(
-                f"{source}: a {found} task is one {what}, found {len(geometries)}; "
-                "check each as its own task"
-            )
-        counter = [0]
-        if found == "points":
-            rows: list[list[float]] = []
-            for gtype, coords, where in geometries:
-                items = [coords] if gtype == "Point" else _sequence(coords, where, source)
-                rows += [_position(p, where, source, counter) for p in items]
-            return cls(points=np.array(rows, dtype=float).reshape(-1, 2))
-        _, coords, where = geometries[0]
-        if found == "path":
-            line = [_position(p, where, source, counter) for p in _sequence(coords, where, source)]
-            return cls(path=np.array(line, dtype=float).reshape(-1, 2))
-        rings = []
-        for k, ring in enumerate(_sequence(coords, where, source)):
-            at = f"{where}.coordinates[{k}]"
-            pts = [_position(p, at, source, counter) for p in _sequence(ring, at, source)]
-            rings.append(np.array(pts, dtype=float).reshape(-1, 2))
-        if not rings:
-            raise ValueError(f"{source}: {where}: a Polygon needs an outer ring")
-        return cls(area=shapely.Polygon(rings[0], rings[1:]))
+        found, rings = read_geojson(data, kind, source)
+        if found == "area":
+            return cls(area=shapely.Polygon(rings[0], rings[1:]))
+        return cls(**{found: rings[0]})
 
     def to_geojson(self) -> dict[str, Any]:
         """The task as a GeoJSON FeatureCollection of one Feature (plain data).
@@ -395,15 +346,7 @@ class Task:
         >>> Task(points=[(1.0, 2.0)]).to_geojson()["features"][0]["geometry"]
         {'type': 'MultiPoint', 'coordinates': [[1.0, 2.0]]}
         """
-        if self.kind == "points":
-            geometry = {"type": "MultiPoint", "coordinates": self.xy.tolist()}
-        elif self.kind == "path":
-            geometry = {"type": "LineString", "coordinates": self.xy.tolist()}
-        else:
-            rings = [np.concatenate([r, r[:1]]).tolist() for r in (self.xy, *self.holes)]
-            geometry = {"type": "Polygon", "coordinates": rings}
-        feature = {"type": "Feature", "properties": {"ftws_task": self.kind}, "geometry": geometry}
-        return {"type": "FeatureCollection", "features": [feature]}
+        return geojson_from_rings(self.kind, (self.xy, *self.holes))
 
     def to_file(self, path: str | Path) -> None:
         """Write the task as ``.csv`` (points, a path, or an area without holes) or GeoJSON.
@@ -417,127 +360,16 @@ class Task:
             For an unknown file type, or an area with holes written as CSV.
         """
         name = str(path)
-        suffix = Path(path).suffix.lower()
-        if suffix not in _FILE_TYPES:
-            raise ValueError(
-                f"Task file {name!r}: unknown file type {suffix!r}; "
-                f"valid types are {', '.join(_FILE_TYPES)}"
-            )
-        if suffix == ".csv":
+        if check_file_type(path) == ".csv":
             if self.holes:
                 raise ValueError(
                     f"Task file {name!r}: a CSV file holds one ring, and this area has "
                     f"{len(self.holes)} hole(s); write .geojson instead"
                 )
-            lines = [f"# ftws task: {self.kind}", "x,y"]
-            lines += [f"{x!r},{y!r}" for x, y in self.xy.tolist()]
-            text = "\n".join(lines) + "\n"
+            text = csv_text(self.kind, self.xy)
         else:
             text = json.dumps(self.to_geojson()) + "\n"
         Path(path).write_text(text, encoding="utf-8")
-
-
-def _check_kind(kind: object, field: str) -> None:
-    if kind is not None and kind not in TASK_KINDS:
-        raise ValueError(f"{field} must be one of {', '.join(TASK_KINDS)}, got {kind!r}")
-
-
-def _task_from_csv(lines: Iterable[str], kind: str | None, source: str) -> Task:
-    rows: list[tuple[float, float]] = []
-    recorded: str | None = None
-    first = True
-    for lineno, raw in enumerate(lines, 1):
-        line = raw.strip()
-        if not line:
-            continue
-        if line.startswith("#"):
-            match = _CSV_KIND.fullmatch(line)
-            if match and first and not rows:
-                recorded = match.group(1)
-                _check_kind(recorded, f"{source} line {lineno}: the recorded task kind")
-            continue
-        fields = _CSV_SPLIT.split(line)
-        try:
-            values = [float(f) for f in fields]
-        except ValueError:
-            if first:  # a header line
-                first = False
-                continue
-            raise ValueError(
-                f"{source} line {lineno}: expected two numbers x,y, got {line!r}"
-            ) from None
-        first = False
-        if len(values) != 2:
-            raise ValueError(
-                f"{source} line {lineno}: expected two numbers x,y, got {len(values)}: {line!r}"
-            )
-        if not (math.isfinite(values[0]) and math.isfinite(values[1])):
-            raise ValueError(f"{source} line {lineno}: coordinates must be finite, got {line!r}")
-        rows.append((values[0], values[1]))
-        if len(rows) > MAX_TASK_POINTS:
-            _check_count(len(rows), source)
-    if not rows:
-        raise ValueError(f"{source}: no points found (expected one x,y line per point)")
-    chosen = kind or recorded or "points"
-    xy = np.array(rows, dtype=float)
-    try:
-        return Task(**{chosen: xy})
-    except ValueError as exc:
-        raise ValueError(f"{source}: {exc}") from None
-
-
-def _sequence(value: object, where: str, source: str) -> list[object]:
-    if not isinstance(value, list):
-        raise ValueError(f"{source}: {where}: expected a list of coordinates, got {value!r:.60}")
-    return value
-
-
-def _position(value: object, where: str, source: str, counter: list[int]) -> list[float]:
-    counter[0] += 1
-    if counter[0] > MAX_TASK_POINTS:
-        _check_count(counter[0], source)
-    ok = (
-        isinstance(value, list)
-        and len(value) == 2
-        and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)
-    )
-    if not ok:
-        raise ValueError(
-            f"{source}: {where}: a position is [x, y] (two numbers), got {value!r:.60}"
-        )
-    return [float(value[0]), float(value[1])]  # type: ignore[index]
-
-
-def _geojson_geometries(obj: object, where: str, source: str) -> Iterable[tuple[str, object, str]]:
-    """Yield ``(type, coordinates, where)`` for every geometry in a GeoJSON object."""
-    if not isinstance(obj, dict) or "type" not in obj:
-        raise ValueError(
-            f"{source}: {where or 'top level'}: expected a GeoJSON object with a 'type'"
-        )
-    gtype = obj["type"]
-    if gtype == "FeatureCollection":
-        features = obj.get("features")
-        if not isinstance(features, list):
-            raise ValueError(f"{source}: {where or 'FeatureCollection'}: 'features' must be a list")
-        for k, feature in enumerate(features):
-            yield from _geojson_geometries(feature, f"features[{k}]", source)
-        return
-    if gtype == "Feature":
-        geometry = obj.get("geometry")
-        at = f"{where}.geometry" if where else "geometry"
-        if geometry is None:
-            raise ValueError(f"{source}: {at}: a Feature needs a geometry, got null")
-        yield from _geojson_geometries(geometry, at, source)
-        return
-    at = where or "geometry"
-    if gtype not in _GEOJSON_KIND:
-        raise ValueError(
-            f"{source}: {at}: unsupported type {gtype!r}; valid types are "
-            f"{', '.join(_GEOJSON_KIND)}"
-        )
-    if "coordinates" not in obj:
-        raise ValueError(f"{source}: {at}: a {gtype} needs 'coordinates'")
-    yield gtype, obj["coordinates"], at
 
 
 # -- the report --------------------------------------------------------------------------

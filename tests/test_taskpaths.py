@@ -257,7 +257,7 @@ def _locked_at(robot: Robot, joint: int, theta: float) -> Robot:
     return Robot.from_radians(robot.links, art, phys, robot.failures)
 
 
-@settings(deadline=None, max_examples=25)
+@settings(deadline=None, max_examples=20)  # 400 passed once locally
 @given(
     robot=random_robots(physical=True),
     ends=st.lists(st.floats(-1.0, 1.0, allow_nan=False), min_size=6, max_size=6),

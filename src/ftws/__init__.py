@@ -15,6 +15,8 @@ from .regions import BoundaryPiece, Region
 from .robot import REGION_NAMES, Design, JointLimits, Robot
 from .selfmotion import NullTrace, SelfMotionManifold, preimage, trace_null_vector
 from .sweeps import SweepParameter, SweepRow, sweep, sweep_figure, sweep_values
+from .taskpaths import PathVerdict, path_after_failure
+from .tasks import Task, TaskReport, check_task
 from .whatif import WhatIf, what_if
 from .workspace import Verdict, Workspace, compute, compute_robot
 
@@ -29,16 +31,20 @@ __all__ = [
     "JointLimits",
     "NullTrace",
     "ParamCurve",
+    "PathVerdict",
     "Piece",
     "REGION_NAMES",
     "Region",
     "Robot",
     "SelfMotionManifold",
     "SweepParameter",
+    "Task",
+    "TaskReport",
     "Workspace",
     "candidates",
     "candidates_w0",
     "candidates_wi",
+    "check_task",
     "compute",
     "compute_robot",
     "forward_kinematics",
@@ -49,6 +55,7 @@ __all__ = [
     "joint_positions",
     "null_vector",
     "optimize",
+    "path_after_failure",
     "preimage",
     "region_contains",
     "sweep",

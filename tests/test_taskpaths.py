@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import importlib.util
 import math
 from pathlib import Path
@@ -13,6 +14,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import ftws
+from ftws.angles import JointLimits
 from ftws.membership import in_wi
 from ftws.reference import reference_path
 from ftws.robot import Robot
@@ -138,13 +140,7 @@ def test_breaking_path_agrees_with_the_brute_force_trace() -> None:
     # Where the motion breaks: the trace locked at the same angle dies at the first
     # path sample past the exact break, so within one sample spacing after it.
     brk = verdict.breaks[0]
-    a = BREAKING.artificial
-    locked = Robot.from_radians(
-        BREAKING.links,
-        [(a[0].lower, a[0].upper), (a[1].lower, a[1].upper), (brk.lock_angle, brk.lock_angle)],
-        [(p.lower, p.upper) if p else None for p in BREAKING.physical],
-        failures=[3],
-    )
+    locked = dataclasses.replace(_locked_at(BREAKING, 3, brk.lock_angle), failures=(3,))
     _, ok1, at = reference_path(locked, BREAKING_PATH, 3, samples=1, spacing=spacing)
     assert not ok1[0]
     assert at[0] - spacing - 1e-12 <= brk.s <= at[0] + 1e-12
@@ -251,10 +247,9 @@ def _point_at(path: np.ndarray, s: float) -> np.ndarray:
 
 def _locked_at(robot: Robot, joint: int, theta: float) -> Robot:
     """The same robot with A_joint shrunk to the one angle theta (radians)."""
-    art = [(a.lower, a.upper) for a in robot.artificial]
-    art[joint - 1] = (theta, theta)
-    phys = [None if b is None else (b.lower, b.upper) for b in robot.physical]
-    return Robot.from_radians(robot.links, art, phys, robot.failures)
+    art = list(robot.artificial)
+    art[joint - 1] = JointLimits(theta, theta)
+    return dataclasses.replace(robot, artificial=(art[0], art[1], art[2]))
 
 
 @settings(deadline=None, max_examples=20)  # 400 passed once locally

@@ -60,7 +60,7 @@ def test_paper_points_pass_and_fail_with_the_right_reason(paper: ftws.Workspace)
     assert missed  # a W0 point outside WF misses some W_i
     assert why.verdicts["WF"].reason == "not in " + ", ".join(missed)
     for name in missed:
-        assert why.verdicts[name].uncovered  # the lock angles after which it is lost
+        assert why.verdicts[name].uncovered_locks  # the lock angles after which it is lost
         assert name in why.reason
     # Negative margin: the outside point's distance to WF (polygon, chord error).
     dist = shapely.distance(shapely.Point(outside), paper.geometry("WF"))

@@ -32,7 +32,7 @@ import time
 
 import numpy as np
 
-from ftws import gui_state as gs
+from ftws import gui as gs
 
 # The app starts with the candidate arcs hidden, and then skips converting them.
 _HIDDEN = {"candidates": False}

@@ -20,7 +20,7 @@ def session() -> Iterator[object]:
     """A :class:`ftws.app.Session` on the server's own GUI and scene, showing Fig. 1."""
     import viser
 
-    from ftws import gui_state as gs
+    from ftws import gui as gs
     from ftws.app import Session
 
     server = viser.ViserServer(host="127.0.0.1", port=free_port(), verbose=False)

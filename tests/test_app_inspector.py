@@ -12,8 +12,7 @@ import time
 import numpy as np
 import pytest
 
-from ftws import gui_state as gs
-from ftws.app_inspector import cube_frame
+from ftws import gui as gs
 from ftws.kinematics import forward_kinematics
 
 INSIDE_WF = (0.0, 2.1)  # Fig. 1: WF is the band of radii about 2 to 2.23 around the base
@@ -46,8 +45,8 @@ def test_clicking_inside_wf_shows_manifolds_inside_ca(session) -> None:
     assert all(view.verdicts[n].member for n in ("W0", "W1", "W2", "W3", "WF"))
     assert "✓ WF" in panel.gui_verdict.content
     # The point is in W0, so part of a manifold lies inside C_A, drawn in colour.
-    assert view.inside.any() and "/joint_space/inside" in panel._nodes
-    assert "/joint_space/C_A" in panel._nodes and "/joint_space/C_B" in panel._nodes
+    assert view.inside.any() and "/joint_space/inside" in panel.nodes
+    assert "/joint_space/C_A" in panel.nodes and "/joint_space/C_B" in panel.nodes
     # Every drawn manifold point maps back to the clicked point.
     links = np.asarray(session.design.links)
     ends = view.segments.reshape(-1, 3).astype(float)
@@ -66,7 +65,7 @@ def test_point_outside_wf_lists_defeating_lock_and_closest_point(session) -> Non
     what = view.what_if
     assert what is not None and what.joint == 3 and not what.reached
     assert what.distance > 0 and "closest" in session.inspector.gui_what_if.content
-    assert "/joint_space/lock_plane" in session.inspector._nodes
+    assert "/joint_space/lock_plane" in session.inspector.nodes
     assert 'data-uncovered="0"' not in session.inspector.gui_bars.content.split('data-joint="3"')[1]
 
 
@@ -80,7 +79,7 @@ def test_what_if_animates_the_arm_to_the_post_failure_configuration(session) -> 
     tool = forward_kinematics(np.asarray(session.design.links), panel.shown_q)
     assert np.allclose(tool, INSIDE_WF, atol=1e-9)
     # The arm's links in the scene show that configuration.
-    sent = session._sent["/arm/links"][0]
+    sent = session.scene_writer.shown("/arm/links")
     assert np.allclose(sent[-1, :2], INSIDE_WF, atol=1e-6)
     # Moving a pose slider ends the what-if: the arm shows the pose again.
     panel.set_pose((0.0, 10.0, 20.0))
@@ -120,7 +119,7 @@ def test_failure_set_change_moves_the_what_if_joint(session) -> None:
     panel = session.inspector
     panel.set_lock(0.0, joint=1)
     design = gs.with_failure(session.design, 1, False)
-    session._submit(design, "", time.perf_counter())
+    session.submit(design)
     assert session.worker.wait_idle(30.0)
     assert panel.joint == 2
     assert tuple(panel.gui_joint.options) == ("Joint 2", "Joint 3")
@@ -129,12 +128,12 @@ def test_failure_set_change_moves_the_what_if_joint(session) -> None:
     # No joint may fail: nothing to lock, the what-if controls are disabled.
     for j in (2, 3):
         design = gs.with_failure(design, j, False)
-    session._submit(design, "", time.perf_counter())
+    session.submit(design)
     assert session.worker.wait_idle(30.0)
     assert panel.joint is None and panel.gui_joint.disabled and panel.gui_lock.disabled
     view = _inspect(session, INSIDE_WF)
     assert view.what_if is None and "No joint" in panel.gui_what_if.content
-    session._submit(gs.with_failure(design, 3, True), "", time.perf_counter())
+    session.submit(gs.with_failure(design, 3, True))
     assert session.worker.wait_idle(30.0)
     assert panel.joint == 3 and not panel.gui_joint.disabled
 
@@ -144,10 +143,11 @@ def test_close_inspector_removes_the_cube(session) -> None:
     _inspect(session, INSIDE_WF)
     panel.close_inspector()
     assert not panel.gui_panel.visible and panel.point is None
-    assert not any(k.startswith("/joint_space") for k in panel._nodes)
+    assert not any(k.startswith("/joint_space") for k in panel.nodes)
 
 
 def test_clicks_on_the_cube_side_are_not_plane_points(session) -> None:
-    cube = cube_frame(session.design.reach)
-    assert session._plane_edge() == pytest.approx(cube.center[0] - cube.half)
-    assert session._plane_edge() > 1.12 * session.design.reach
+    reach = session.design.reach
+    cube = gs.cube_frame(reach)
+    assert gs.plane_edge(reach) == pytest.approx(cube.center[0] - cube.half)
+    assert gs.plane_edge(reach) > gs.FIT_MARGIN * reach

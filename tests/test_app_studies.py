@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from ftws import compute
-from ftws import gui_state as gs
+from ftws import gui as gs
 from ftws.app import Session
 
 
@@ -101,7 +101,7 @@ def test_optimise_cancel_keeps_the_design(session: Session) -> None:
 def test_optimise_reports_bad_options(session: Session) -> None:
     panel = session.studies
     design, _ = gs.clamp_design(gs.with_physical(session.design, 3, (10.0, 170.0)))
-    session._submit(design, "", time.perf_counter())
+    session.submit(design)
     # Symmetric limits +-a need 0 inside B3; optimize says so from its process.
     job = panel.start_optimise()
     assert job is not None and job.join(120.0)

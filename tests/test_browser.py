@@ -23,7 +23,7 @@ import pytest
 from PIL import Image
 from scipy import ndimage
 
-from ftws import gui_state as gs
+from ftws import gui as gs
 
 CHROMIUM = Path("/usr/bin/chromium")
 FLAGS = [
@@ -454,7 +454,7 @@ def test_each_tab_has_its_own_design(page) -> None:
 
 # -- design studies (issue 4) and the inspector (issue 5) ----------------------------------
 
-INSIDE_MANIFOLD_RGB, MANIFOLD_TOL = (117, 41, 160), 40  # app_inspector._INSIDE_RGB
+INSIDE_MANIFOLD_RGB, MANIFOLD_TOL = gs.INSIDE_RGB, 40  # the manifolds inside C_A
 
 
 def _chart_points(page) -> int:

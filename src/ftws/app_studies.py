@@ -1,8 +1,9 @@
 """The GUI's "Design studies" panel: WF area against a parameter, Sweep and Optimise.
 
-Used by :class:`ftws.app.Session`; like the rest of the GUI it only reads
-handles, calls the pure logic of :mod:`ftws.gui_studies` and writes handles.
-It does not import viser: it builds its controls on the session's target.
+A panel of :class:`ftws.app.Session`, used through
+:class:`ftws.gui.session.SessionInterface` only. It reads handles, calls the
+pure logic of :mod:`ftws.gui.studies`, :mod:`ftws.gui.jobs` and
+:mod:`ftws.gui.texts`, and writes handles.
 
 * The plot shows WF's area (and its number of pieces, dashed, on the right
   axis) against the parameter being dragged: every computed frame adds a
@@ -16,24 +17,23 @@ from __future__ import annotations
 
 import threading
 import time
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
-from . import gui_studies as st
 from .design import OptimizeResult
-from .gui_state import Design, Frame, clamp_design
-from .robot import N_JOINTS
-
-if TYPE_CHECKING:  # pragma: no cover
-    from .app import Session
+from .gui import texts
+from .gui.constants import MAX_GENERATIONS, MAX_SEED
+from .gui.design import Design, clamp_design
+from .gui.frame import Frame
+from .gui.jobs import OptimiseJob, OptimiseOptions, SweepJob, design_from_result, optimise_kwargs
+from .gui.parameters import PARAMETERS, changed_parameter, sweep_grid
+from .gui.session import SessionInterface
+from .gui.studies import AreaCurve, uplot_layout
+from .names import FAILURE_TOLERANT, JOINTS
 
 __all__ = ["StudiesPanel"]
 
-#: Dropdown entry that makes the plot follow the slider being dragged.
-FOLLOW = "the slider you drag"
-
-
-def _fmt_limits(artificial: tuple[tuple[float, float], ...]) -> str:
-    return ", ".join(f"A{k + 1} = [{lo:.2f}, {hi:.2f}]°" for k, (lo, hi) in enumerate(artificial))
+#: Width over height of the plot.
+_PLOT_ASPECT = 1.4
 
 
 class StudiesPanel:
@@ -41,41 +41,44 @@ class StudiesPanel:
 
     Parameters
     ----------
-    session : Session
-        The owner: its lock, design, submit and status line are used.
+    session : SessionInterface
+        The owner: its GUI, lock, design and submit are used; it sends every frame.
     """
 
-    def __init__(self, session: Session) -> None:
+    def __init__(self, session: SessionInterface) -> None:
         self.session = session
-        self.curve = st.AreaCurve()
+        self.curve = AreaCurve()
         self._shown_generation = -1
         self._scales: dict[str, Any] = {}
         self._last_design: Design | None = None
         self._last_wf: tuple[float, int] = (0.0, 0)
-        self.sweep_job: st.SweepJob | None = None
-        self.optimise_job: st.OptimiseJob | None = None
+        self.sweep_job: SweepJob | None = None
+        self.optimise_job: OptimiseJob | None = None
         #: The last optimiser result (also a cancelled one), for tests and the status line.
         self.last_result: OptimizeResult | None = None
+        self._optimise_from: Design | None = None
+        self._optimise_t0 = 0.0
         self._job_lock = threading.Lock()
         self._build()
+        session.subscribe(self.on_frame)
 
     # -- controls ----------------------------------------------------------------------
     def _build(self) -> None:
-        gui = self.session.target.gui
+        gui = self.session.gui
         with gui.add_folder("Design studies"):
-            layout = st.uplot_layout(self.curve.vary)
-            empty = st.AreaCurve().arrays()
+            layout = uplot_layout(self.curve.vary)
+            empty = AreaCurve().arrays()
             self.gui_plot = gui.add_uplot(
                 empty,
                 layout["series"],
                 axes=layout["axes"],
                 scales=layout["scales"],
                 title="WF area",
-                aspect=1.4,
+                aspect=_PLOT_ASPECT,
             )
-            self.gui_story = gui.add_markdown("Drag a slider to plot WF's area against it.")
+            self.gui_story = gui.add_markdown(texts.STUDIES_PROMPT)
             self.gui_vary = gui.add_dropdown(
-                "Plot against", (FOLLOW, *st.PARAMETERS), initial_value=FOLLOW
+                "Plot against", (texts.FOLLOW, *PARAMETERS), initial_value=texts.FOLLOW
             )
             self.gui_vary.on_update(self._on_vary)
             self.gui_sweep = gui.add_button("Sweep", hint="Compute WF over the whole range")
@@ -84,12 +87,10 @@ class StudiesPanel:
                 self.gui_symmetric = gui.add_checkbox("Symmetric limits ±a", True)
                 self.gui_connected = gui.add_checkbox("WF in one piece", True)
                 self.gui_links = gui.add_checkbox("Also link lengths (same total)", False)
-                self.gui_fixed = [
-                    gui.add_checkbox(f"Keep A{k + 1} as it is", False) for k in range(N_JOINTS)
-                ]
-                self.gui_seed = gui.add_number("Seed", 0, min=0, max=2**31 - 1, step=1)
+                self.gui_fixed = [gui.add_checkbox(f"Keep A{j} as it is", False) for j in JOINTS]
+                self.gui_seed = gui.add_number("Seed", 0, min=0, max=MAX_SEED, step=1)
                 self.gui_maxiter = gui.add_slider(
-                    "Generations", 1, 60, 1, st.OptimiseOptions().maxiter
+                    "Generations", 1, MAX_GENERATIONS, 1, OptimiseOptions().maxiter
                 )
                 self.gui_optimise = gui.add_button(
                     "Optimise", hint="Search artificial limits that maximise WF's area"
@@ -100,21 +101,24 @@ class StudiesPanel:
             self.gui_cancel = gui.add_button("Cancel", visible=False, color="red")
             self.gui_cancel.on_click(lambda event: self.cancel())
 
-    def options(self) -> st.OptimiseOptions:
+    def options(self) -> OptimiseOptions:
         """The Optimise options the controls show."""
-        return st.OptimiseOptions(
+        return OptimiseOptions(
             symmetric=bool(self.gui_symmetric.value),
             connected=bool(self.gui_connected.value),
             optimize_links=bool(self.gui_links.value),
-            fixed=tuple(k + 1 for k, box in enumerate(self.gui_fixed) if box.value),
+            fixed=tuple(j for j, box in zip(JOINTS, self.gui_fixed) if box.value),
             seed=int(self.gui_seed.value),
             maxiter=int(self.gui_maxiter.value),
         )
 
     def _on_vary(self, event: Any) -> None:
-        choice = str(event.target.value)
-        with self.session._lock:
-            self.curve.set_follow(None if choice == FOLLOW else choice)
+        self.plot_against(str(event.target.value))
+
+    def plot_against(self, choice: str) -> None:
+        """Pin the plot to parameter ``choice``, or follow the dragged slider (:data:`FOLLOW`)."""
+        with self.session.locked():
+            self.curve.set_follow(None if choice == texts.FOLLOW else choice)
             design, (area, pieces) = self._last_design, self._last_wf
             if design is not None:
                 self.curve.observe(design, area, pieces)
@@ -122,12 +126,12 @@ class StudiesPanel:
 
     # -- the curve -----------------------------------------------------------------------
     def on_frame(self, frame: Frame) -> None:
-        """Add a computed frame to the curve (called by the session under its lock)."""
+        """Add a computed frame to the curve (the session calls it under its lock)."""
         design = frame.design
         ws = frame.workspace
-        area, pieces = ws.area("WF"), ws.components("WF")
+        area, pieces = ws.area(FAILURE_TOLERANT), ws.components(FAILURE_TOLERANT)
         dragged = (
-            None if self._last_design is None else st.changed_parameter(self._last_design, design)
+            None if self._last_design is None else changed_parameter(self._last_design, design)
         )
         self.curve.observe(design, area, pieces, dragged=dragged)
         self._last_design, self._last_wf = design, (area, pieces)
@@ -135,7 +139,7 @@ class StudiesPanel:
 
     def _show(self, design: Design, area: float, pieces: int) -> None:
         x, areas, counts = self.curve.arrays()
-        layout = st.uplot_layout(self.curve.vary, int(counts.max()) if len(counts) else 0)
+        layout = uplot_layout(self.curve.vary, int(counts.max()) if len(counts) else 0)
         if self._shown_generation != self.curve.generation:
             self.gui_plot.series = layout["series"]
             self.gui_plot.axes = layout["axes"]
@@ -145,8 +149,8 @@ class StudiesPanel:
             self.gui_plot.scales = scales
             self._scales = scales
         self.gui_plot.data = (x, areas, counts)
-        self.gui_plot.title = f"WF area against {self.curve.vary}"
-        self.gui_story.content = st.curve_summary(self.curve, design, area, pieces)
+        self.gui_plot.title = texts.plot_title(self.curve.vary)
+        self.gui_story.content = texts.curve_summary(self.curve, design, area, pieces)
 
     # -- jobs ----------------------------------------------------------------------------
     def busy(self) -> bool:
@@ -170,16 +174,16 @@ class StudiesPanel:
         self.gui_sweep.disabled = False
         self.gui_optimise.disabled = False
 
-    def start_sweep(self) -> st.SweepJob | None:
+    def start_sweep(self) -> SweepJob | None:
         """Start a sweep of the plotted parameter over its range (None if a job runs)."""
         with self._job_lock:
             if self.busy():
                 return None
-            with self.session._lock:
+            with self.session.locked():
                 design, vary = self.session.design, self.curve.vary
-                values = st.sweep_grid(design, vary)
-                self._job_started(f"Sweeping {vary} over {values[0]:g} … {values[-1]:g}…")
-            job = st.SweepJob(
+                values = sweep_grid(design, vary)
+                self._job_started(texts.sweep_started(vary, values))
+            job = SweepJob(
                 design,
                 vary,
                 values,
@@ -191,7 +195,7 @@ class StudiesPanel:
             return job.start()
 
     def _sweep_point(self, design: Design, area: float, pieces: int, fraction: float) -> None:
-        with self.session._lock:
+        with self.session.locked():
             self.gui_progress.value = round(100.0 * fraction, 1)
             job = self.sweep_job
             if job is None or self.curve.vary != job.vary or not self.curve.accepts(design):
@@ -202,31 +206,30 @@ class StudiesPanel:
                 self._show(last, *self._last_wf)
 
     def _sweep_done(self, cancelled: bool) -> None:
-        with self.session._lock:
-            n = len(self.curve)
-            self._job_ended(f"Sweep {'cancelled' if cancelled else 'done'}: {n} points.")
+        with self.session.locked():
+            self._job_ended(texts.sweep_ended(cancelled, len(self.curve)))
 
     def _job_error(self, message: str) -> None:
-        with self.session._lock:
-            self._job_ended(f"⚠ **{message}**")
+        with self.session.locked():
+            self._job_ended(texts.job_failed(message))
 
-    def start_optimise(self) -> st.OptimiseJob | None:
+    def start_optimise(self) -> OptimiseJob | None:
         """Start the optimiser on the current design and options (None if a job runs)."""
         with self._job_lock:
             if self.busy():
                 return None
-            with self.session._lock:
+            with self.session.locked():
                 design = self.session.design
                 try:
-                    kwargs = st.optimise_kwargs(design, self.options())
+                    kwargs = optimise_kwargs(design, self.options())
                 except ValueError as exc:
-                    self._job_ended(f"⚠ **Optimise:** {exc}")
+                    self._job_ended(texts.optimise_invalid(exc))
                     self.gui_job.visible = True
                     return None
-                self._job_started("Optimising: starting the search process…")
+                self._job_started(texts.OPTIMISE_STARTING)
                 self._optimise_from = design
                 self._optimise_t0 = time.perf_counter()
-            job = st.OptimiseJob(
+            job = OptimiseJob(
                 kwargs,
                 on_progress=self._optimise_progress,
                 on_done=self._optimise_done,
@@ -236,42 +239,32 @@ class StudiesPanel:
             return job.start()
 
     def _optimise_progress(self, fraction: float, best: float) -> None:
-        with self.session._lock:
+        with self.session.locked():
             elapsed = time.perf_counter() - self._optimise_t0
             self.gui_progress.value = round(100.0 * min(max(fraction, 0.0), 1.0), 1)
-            self.gui_job.content = (
-                f"Optimising: {100 * fraction:.0f} % · best WF so far {best:.4f} · {elapsed:.0f} s"
-            )
+            self.gui_job.content = texts.optimise_progress(fraction, best, elapsed)
 
     def _optimise_done(self, result: OptimizeResult) -> None:
         self.last_result = result
-        head = (
-            f"WF {result.area:.4f} in {result.components} piece"
-            f"{'s' * (result.components != 1)} with {_fmt_limits(result.artificial)}"
-        )
-        if result.links != self._optimise_from.links:
-            head += ", L = " + ", ".join(f"{v:.3f}" for v in result.links)
-        done = f"{result.evaluations} designs in {result.seconds:.1f} s"
-        if result.stopped:
-            with self.session._lock:
-                self._job_ended(f"Cancelled after {done}. Best so far: {head}. Sliders unchanged.")
+        start = self._optimise_from
+        assert start is not None  # set by start_optimise before the job starts
+        summary = texts.optimum_summary(result, start.links)
+        if result.stopped or not result.success:
+            with self.session.locked():
+                self._job_ended(texts.optimise_ended(result, summary))
             return
-        if not result.success:
-            with self.session._lock:
-                self._job_ended(f"No design with WF in one piece was found ({done}).")
-            return
-        with self.session._lock:
-            design, note = clamp_design(st.design_from_result(self.session.design, result))
-            self._job_ended(f"Optimum ({done}): {head}. {note}".strip())
-            self.session._submit(design, f"Optimum applied: {head}.", time.perf_counter())
+        with self.session.locked():
+            design, note = clamp_design(design_from_result(self.session.design, result))
+            self._job_ended(texts.optimise_ended(result, summary, note))
+            self.session.submit(design, texts.optimum_applied(summary))
 
     def cancel(self) -> None:
         """Cancel the running sweep or optimisation."""
         for job in (self.sweep_job, self.optimise_job):
             if job is not None and job.running:
                 job.cancel()
-        with self.session._lock:
-            self.gui_job.content = "Cancelling…"
+        with self.session.locked():
+            self.gui_job.content = texts.CANCELLING
 
     def close(self) -> None:
         """Cancel any job (the tab closed)."""

@@ -1,0 +1,150 @@
+"""One redraw, computed off the event thread: what a GUI event asks for and what it gets.
+
+An event makes an :class:`UpdateRequest` (the design, a note for the status
+line); the session's worker turns it into a :class:`Frame` with
+:func:`build_frame` (the engine's regions converted into layers ready to send,
+the readout text); the session then writes the frame into the scene.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from ..kinematics import joint_positions
+from ..names import POST_FAILURE, PRE_FAILURE, REGION_NAMES
+from ..workspace import Workspace
+from .design import Design, arm_q_deg, compute_design
+from .layers import Layer, LayerCache
+from .texts import readout_markdown
+
+__all__ = ["CANDIDATE_REGIONS", "Frame", "UpdateRequest", "arm_points", "build_frame"]
+
+#: The regions whose candidate boundary arcs the candidates layer shows (WF has
+#: none of its own: its boundary is made of theirs).
+CANDIDATE_REGIONS: tuple[str, ...] = (PRE_FAILURE, *POST_FAILURE)
+
+
+@dataclass(frozen=True)
+class UpdateRequest:
+    """What a GUI event asks the worker for.
+
+    Attributes
+    ----------
+    design : Design
+    note : str
+        Shown in the status line with the result (e.g. what was clamped).
+    candidates : bool
+        Also convert the candidate arcs (only needed while they are shown).
+    """
+
+    design: Design
+    note: str = ""
+    candidates: bool = True
+
+
+@dataclass(frozen=True, eq=False)
+class Frame:
+    """Everything one redraw sends, computed off the event thread.
+
+    Attributes
+    ----------
+    request : UpdateRequest
+    workspace : Workspace
+    layers : dict of str to Layer
+        Keyed by region name. With a :class:`~ftws.gui.layers.LayerCache`, a
+        region the engine did not recompute keeps the previous frame's ``Layer`` object.
+    candidates : ndarray, shape (N, 2, 3)
+        Candidate arcs of :data:`CANDIDATE_REGIONS` as segments (none unless
+        ``request.candidates``). With a cache, the same array object while
+        those regions are unchanged.
+    arm : ndarray, shape (4, 3)
+        Base, elbows and tool point of the arm at :func:`~ftws.gui.design.arm_q_deg`.
+    readout : str
+        Markdown from :func:`~ftws.gui.texts.readout_markdown`.
+    compute_s : float
+        Seconds spent in :func:`ftws.compute` and the conversion.
+    engine_s : float
+        The part of ``compute_s`` spent in :func:`ftws.compute`.
+    """
+
+    request: UpdateRequest
+    workspace: Workspace
+    layers: dict[str, Layer]
+    candidates: npt.NDArray[np.float32]
+    arm: npt.NDArray[np.float64]
+    readout: str
+    compute_s: float
+    engine_s: float = 0.0
+
+    @property
+    def design(self) -> Design:
+        """The design this frame shows."""
+        return self.request.design
+
+
+def arm_points(links: Sequence[float], q: npt.ArrayLike) -> npt.NDArray[np.float64]:
+    """Base, elbows and tool point of the arm at ``q`` (radians), on the plane: shape (4, 3).
+
+    Examples
+    --------
+    >>> arm_points((1.0, 2.0, 1.0), (0.0, 0.0, 0.0))[:, 0].tolist()
+    [0.0, 1.0, 3.0, 4.0]
+    """
+    joints = np.asarray(joint_positions(list(links), np.asarray(q, dtype=float)), dtype=float)
+    return np.column_stack([joints, np.zeros(len(joints))])
+
+
+def build_frame(request: UpdateRequest, cache: LayerCache | None = None) -> Frame:
+    """Compute a design and convert every region for drawing.
+
+    Layer heights are fractions of the reach (:func:`ftws.gui.layout.layer_height`)
+    so that WF draws above the others; the sender places each node at its
+    height, so the layers themselves do not depend on the reach.
+
+    Parameters
+    ----------
+    request : UpdateRequest
+    cache : LayerCache, optional
+        Reuse the drawing data of regions the engine did not recompute; the
+        layers (and the candidate array) of those are then the same objects
+        as in the previous frame. Without one, everything is converted.
+
+    Raises
+    ------
+    ValueError
+        From :func:`ftws.compute`, for a design the engine rejects.
+
+    Examples
+    --------
+    >>> design = Design.from_values([1, 2, 1], [(-11, 11), (-100, 100), (-150, 150)])
+    >>> frame = build_frame(UpdateRequest(design))
+    >>> frame.layers["WF"].faces.shape[1], frame.arm.shape
+    (3, (4, 3))
+    """
+    t0 = time.perf_counter()
+    if cache is None:
+        cache = LayerCache()
+    design = request.design
+    ws = compute_design(design)
+    t1 = time.perf_counter()
+    layers = {name: cache.layer(ws, name) for name in REGION_NAMES}
+    if request.candidates:
+        candidates = cache.candidates(ws, CANDIDATE_REGIONS)
+    else:
+        candidates = np.zeros((0, 2, 3), np.float32)
+    arm = arm_points(design.links, np.deg2rad(np.asarray(arm_q_deg(design))))
+    return Frame(
+        request=request,
+        workspace=ws,
+        layers=layers,
+        candidates=candidates,
+        arm=arm,
+        readout=readout_markdown(ws),
+        compute_s=time.perf_counter() - t0,
+        engine_s=t1 - t0,
+    )

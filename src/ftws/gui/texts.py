@@ -1,0 +1,514 @@
+"""Every text the GUI writes into its markdown and HTML widgets.
+
+Plain functions of plain values, so each text is tested without a browser and
+a change of wording has one place. The per-joint bars and the verdict lines
+of the inspector come from :mod:`ftws.inspector` (``projection_bars_html``,
+``verdict_markdown``).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from ..names import FAILURE_TOLERANT, JOINTS, POST_FAILURE, PRE_FAILURE, REGION_NAMES
+from ..workspace import Workspace
+from .parameters import parameter_value
+from .style import CANDIDATES_LAYER, LAYER_NAMES, layer_styles
+
+if TYPE_CHECKING:
+    from ..design import OptimizeResult
+    from .design import Design
+    from .studies import AreaCurve
+
+__all__ = [
+    "CANCELLING",
+    "CUBE_LEGEND",
+    "FOLLOW",
+    "HANDLE_UNREACHABLE",
+    "INSPECTOR_PROMPT",
+    "NOTHING_TO_EXPORT",
+    "NO_JOINT",
+    "NO_WHAT_IF",
+    "OPTIMISE_STARTING",
+    "POINT_PROMPT",
+    "READOUT_PENDING",
+    "STARTING",
+    "STUDIES_PROMPT",
+    "curve_summary",
+    "inspect_failed",
+    "invalid_design",
+    "job_failed",
+    "joint_from_label",
+    "joint_label",
+    "joint_options",
+    "legend_markdown",
+    "load_failed",
+    "loaded_note",
+    "membership_markdown",
+    "optimise_ended",
+    "optimise_invalid",
+    "optimise_progress",
+    "optimum_applied",
+    "optimum_summary",
+    "plot_title",
+    "point_heading",
+    "preset_note",
+    "readout_markdown",
+    "ready_status",
+    "status_markdown",
+    "sweep_ended",
+    "sweep_started",
+    "verdict_heading",
+]
+
+# -- the main panel ------------------------------------------------------------------
+
+#: The status line before the first frame.
+STARTING = "starting…"
+#: The readout before the first frame.
+READOUT_PENDING = "…"
+#: Under the readout before a click.
+POINT_PROMPT = "Click the plane to test a point."
+#: The status line when Export is pressed before the first frame.
+NOTHING_TO_EXPORT = "Nothing to export yet."
+
+
+def status_markdown(text: str) -> str:
+    """The status line showing ``text``.
+
+    Examples
+    --------
+    >>> status_markdown("✓ Ready.")
+    '**Status:** ✓ Ready.'
+    """
+    return f"**Status:** {text}"
+
+
+def ready_status(note: str, compute_s: float, latency: tuple[float, float, int]) -> str:
+    """The status after a frame: its note (or "Ready") and its timings.
+
+    Parameters
+    ----------
+    note : str
+        What the request said (e.g. what was clamped), or ``""``.
+    compute_s : float
+        Seconds the frame took to compute.
+    latency : (median, p95, count)
+        Update latency so far, in seconds (from ``LatestWorker.latency_summary``).
+
+    Examples
+    --------
+    >>> ready_status("", 0.012, (0.02, 0.05, 3)).splitlines()[1]
+    '<small>computed in 12 ms; update latency median 20 ms, p95 50 ms over 3</small>'
+    >>> ready_status("Preset Fig. 1 loaded.", 0.012, (0.0, 0.0, 0)).splitlines()[0].rstrip()
+    'ℹ Preset Fig. 1 loaded.'
+    """
+    median, p95, count = latency
+    timing = f"computed in {1e3 * compute_s:.0f} ms"
+    if count:
+        timing += (
+            f"; update latency median {1e3 * median:.0f} ms, p95 {1e3 * p95:.0f} ms over {count}"
+        )
+    head = f"ℹ {note}" if note else "✓ Ready."
+    return f"{head}  \n<small>{timing}</small>"
+
+
+def invalid_design(message: str) -> str:
+    """The status for a design the engine rejected.
+
+    Examples
+    --------
+    >>> invalid_design("l2 must be positive")
+    '⚠ **Invalid design:** l2 must be positive'
+    """
+    return f"⚠ **Invalid design:** {message}"
+
+
+def load_failed(filename: str, error: object) -> str:
+    """The status for a design file that could not be read.
+
+    Examples
+    --------
+    >>> load_failed("x.json", "design file is not valid JSON")
+    '⚠ **Could not load x.json:** design file is not valid JSON'
+    """
+    return f"⚠ **Could not load {filename}:** {error}"
+
+
+def loaded_note(filename: str, note: str) -> str:
+    """The status note for a loaded design file, with what was clamped.
+
+    Examples
+    --------
+    >>> loaded_note("x.json", "")
+    'Loaded x.json.'
+    """
+    return f"Loaded {filename}. {note}".strip()
+
+
+def preset_note(name: str) -> str:
+    """The status note for a preset button.
+
+    Examples
+    --------
+    >>> preset_note("Fig. 1")
+    'Preset Fig. 1 loaded.'
+    """
+    return f"Preset {name} loaded."
+
+
+def _swatch(color: str) -> str:
+    return f'<span style="color:{color};font-size:1.25em">■</span>'
+
+
+_DESCRIPTIONS: dict[str, str] = {
+    PRE_FAILURE: "pre-failure workspace",
+    **{name: f"post-failure, joint {j} locked" for name, j in zip(POST_FAILURE, JOINTS)},
+    FAILURE_TOLERANT: "failure-tolerant workspace",
+    CANDIDATES_LAYER: "candidate boundary arcs",
+}
+
+
+def legend_markdown(colors: Mapping[str, str] | None = None) -> str:
+    """Write the layer legend: a coloured swatch and a description per layer.
+
+    Parameters
+    ----------
+    colors : mapping of str to str, optional
+        ``"#RRGGBB"`` per name of :data:`~ftws.gui.style.LAYER_NAMES`; by
+        default from :func:`~ftws.gui.style.layer_styles`.
+
+    Examples
+    --------
+    >>> print(legend_markdown(dict.fromkeys(LAYER_NAMES, "#000000")).splitlines()[0].rstrip())
+    <span style="color:#000000;font-size:1.25em">■</span> **W0** pre-failure workspace
+    """
+    if colors is None:
+        colors = {name: style.color for name, style in layer_styles().items()}
+    rows = [f"{_swatch(colors[name])} **{name}** {_DESCRIPTIONS[name]}" for name in LAYER_NAMES]
+    rows.append("Grid: 1 link-length unit per square (fine lines every 0.5); base at the origin.")
+    return "  \n".join(rows)
+
+
+def readout_markdown(ws: Workspace) -> str:
+    """Areas and pieces of every region, WF as a share of W0, and split/empty warnings.
+
+    Examples
+    --------
+    >>> from ftws import compute
+    >>> text = readout_markdown(compute((1, 2, 1), [(-11, 11), (-100, 100), (-90, 90)]))
+    >>> "split into 2 pieces" in text
+    True
+    """
+    lines = ["| region | area | pieces |", "|:--|--:|--:|"]
+    for name in REGION_NAMES:
+        lines.append(f"| {name} | {ws.area(name):.3f} | {ws.components(name)} |")
+    w0 = ws.area(PRE_FAILURE)
+    share = 100.0 * ws.area(FAILURE_TOLERANT) / w0 if w0 > 0 else 0.0
+    lines.append("")
+    lines.append(f"**WF = {share:.1f} % of W0** (areas in length units²)")
+    pieces = ws.components(FAILURE_TOLERANT)
+    lines.append("")
+    if pieces == 0:
+        lines.append(
+            "⚠ **WF is empty**: no point stays reachable after every failure in the failure set."
+        )
+    elif pieces > 1:
+        lines.append(
+            f"⚠ **WF is split into {pieces} pieces**: if the arm fails in one piece, the path "
+            "to another cannot be planned a priori."
+        )
+    else:
+        lines.append("✓ WF is one connected piece.")
+    return "\n".join(lines)
+
+
+def point_heading(xy: Sequence[float]) -> str:
+    """The bold heading naming a clicked point.
+
+    Examples
+    --------
+    >>> point_heading((1, -0.5))
+    '**Point (1.000, -0.500)**'
+    """
+    return f"**Point ({float(xy[0]):.3f}, {float(xy[1]):.3f})**"
+
+
+def membership_markdown(ws: Workspace, xy: Sequence[float]) -> str:
+    """Whether the point ``xy`` lies in each region (exact, via ``ws.contains``).
+
+    Examples
+    --------
+    >>> from ftws import compute
+    >>> ws = compute((1, 2, 1), [(-11, 11), (-100, 100), (-150, 150)])
+    >>> membership_markdown(ws, (0.0, 0.0)).splitlines()[0]
+    '**Point (0.000, 0.000)**  '
+    """
+    point = np.asarray([[float(xy[0]), float(xy[1])]])
+    marks = []
+    for name in REGION_NAMES:
+        inside = bool(ws.contains(name, point)[0])
+        marks.append(f"{name}: {'✓ in' if inside else '✗ out'}")
+    return point_heading(point[0]) + "  \n" + " · ".join(marks)
+
+
+# -- design studies ------------------------------------------------------------------
+
+#: The "Plot against" entry that makes the plot follow the slider being dragged.
+FOLLOW = "the slider you drag"
+#: Under the plot before the first frame.
+STUDIES_PROMPT = "Drag a slider to plot WF's area against it."
+#: The job line while the optimiser process starts.
+OPTIMISE_STARTING = "Optimising: starting the search process…"
+#: The job line after Cancel.
+CANCELLING = "Cancelling…"
+#: Changes of WF's number of pieces the curve's summary lists.
+_MAX_TRANSITIONS = 4
+
+
+def _pieces(n: int) -> str:
+    return f"{n} piece{'s' * (n != 1)}"
+
+
+def plot_title(vary: str) -> str:
+    """The plot's title.
+
+    Examples
+    --------
+    >>> plot_title("A3")
+    'WF area against A3'
+    """
+    return f"WF area against {vary}"
+
+
+def curve_summary(curve: AreaCurve, design: Design, area: float, pieces: int) -> str:
+    """One markdown paragraph telling the curve's story: now, peak, where WF splits.
+
+    The changes of WF's number of pieces are listed in increasing parameter order.
+
+    Examples
+    --------
+    >>> from ftws.gui.design import Design
+    >>> from ftws.gui.parameters import with_parameter
+    >>> from ftws.gui.studies import AreaCurve
+    >>> curve = AreaCurve()
+    >>> d = Design.from_values([1, 2, 1], [(-11, 11), (-100, 100), (-150, 150)])
+    >>> for a, area, n in ((150, 1.79, 1), (100, 5.29, 1), (90, 4.9, 2)):
+    ...     _ = curve.observe(with_parameter(d, "A3", a), area, n)
+    >>> for line in curve_summary(curve, with_parameter(d, "A3", 90), 4.9, 2).splitlines():
+    ...     print(line.strip())
+    **A3 = 90.0°**: WF 4.9000 in 2 pieces
+    Peak so far 5.2900 at 100.0° (1 piece) · 2 → 1 pieces between 90.0° and 100.0°
+    """
+    unit = "" if curve.vary.startswith("L") else "°"
+    value = parameter_value(design, curve.vary)
+    name = curve.vary.replace(".lo", " lo").replace(".hi", " hi")
+    head = f"**{name} = {value:.1f}{unit}**: WF {area:.4f} in {_pieces(pieces)}"
+    x, areas, counts = curve.arrays()
+    if len(x) < 2:
+        return head + "  \nDrag the slider, or press Sweep, to draw the curve."
+    best = int(np.argmax(areas))
+    parts = [f"Peak so far {areas[best]:.4f} at {x[best]:.1f}{unit} ({_pieces(int(counts[best]))})"]
+    changes = np.flatnonzero(counts[1:] != counts[:-1])
+    for i in changes[:_MAX_TRANSITIONS]:
+        a, b = int(counts[i]), int(counts[i + 1])
+        parts.append(f"{a} → {b} pieces between {x[i]:.1f}{unit} and {x[i + 1]:.1f}{unit}")
+    if len(changes) > _MAX_TRANSITIONS:
+        parts.append(f"{len(changes) - _MAX_TRANSITIONS} more changes")
+    return head + "  \n" + " · ".join(parts)
+
+
+def sweep_started(vary: str, values: Sequence[float]) -> str:
+    """The job line when a sweep starts.
+
+    Examples
+    --------
+    >>> sweep_started("A3", [0.0, 90.0, 180.0])
+    'Sweeping A3 over 0 … 180…'
+    """
+    return f"Sweeping {vary} over {values[0]:g} … {values[-1]:g}…"
+
+
+def sweep_ended(cancelled: bool, points: int) -> str:
+    """The job line when a sweep ends.
+
+    Examples
+    --------
+    >>> sweep_ended(False, 73)
+    'Sweep done: 73 points.'
+    """
+    return f"Sweep {'cancelled' if cancelled else 'done'}: {points} points."
+
+
+def job_failed(message: str) -> str:
+    """The job line when a sweep or the optimiser failed.
+
+    Examples
+    --------
+    >>> job_failed("sweep A3.lo = 160: lo must be <= hi")
+    '⚠ **sweep A3.lo = 160: lo must be <= hi**'
+    """
+    return f"⚠ **{message}**"
+
+
+def optimise_invalid(error: object) -> str:
+    """The job line for Optimise options the search rejects before it starts.
+
+    Examples
+    --------
+    >>> optimise_invalid("fixed: unknown joint 4")
+    '⚠ **Optimise:** fixed: unknown joint 4'
+    """
+    return f"⚠ **Optimise:** {error}"
+
+
+def optimise_progress(fraction: float, best: float, elapsed_s: float) -> str:
+    """The job line while the optimiser runs.
+
+    Examples
+    --------
+    >>> optimise_progress(0.5, 3.14159, 12.3)
+    'Optimising: 50 % · best WF so far 3.1416 · 12 s'
+    """
+    return f"Optimising: {100 * fraction:.0f} % · best WF so far {best:.4f} · {elapsed_s:.0f} s"
+
+
+def _limits(artificial: Sequence[Sequence[float]]) -> str:
+    return ", ".join(f"A{j} = [{lo:.2f}, {hi:.2f}]°" for j, (lo, hi) in zip(JOINTS, artificial))
+
+
+def optimum_summary(result: OptimizeResult, start_links: Sequence[float]) -> str:
+    """What the optimiser found: WF's area and pieces, the limits, and the links if they moved.
+
+    Parameters
+    ----------
+    result : OptimizeResult
+    start_links : sequence of float
+        The links the search started from; new ones are listed.
+    """
+    head = f"WF {result.area:.4f} in {_pieces(result.components)} with {_limits(result.artificial)}"
+    if tuple(result.links) != tuple(start_links):
+        head += ", L = " + ", ".join(f"{v:.3f}" for v in result.links)
+    return head
+
+
+def optimise_ended(result: OptimizeResult, summary: str, note: str = "") -> str:
+    """The job line when the optimiser ends: cancelled, failed, or its optimum.
+
+    Parameters
+    ----------
+    result : OptimizeResult
+    summary : str
+        From :func:`optimum_summary`.
+    note : str
+        What was clamped when the optimum was applied.
+    """
+    done = f"{result.evaluations} designs in {result.seconds:.1f} s"
+    if result.stopped:
+        return f"Cancelled after {done}. Best so far: {summary}. Sliders unchanged."
+    if not result.success:
+        return f"No design with WF in one piece was found ({done})."
+    return f"Optimum ({done}): {summary}. {note}".strip()
+
+
+def optimum_applied(summary: str) -> str:
+    """The status note when the sliders move to the optimum.
+
+    Examples
+    --------
+    >>> optimum_applied("WF 5.2900 in 1 piece")
+    'Optimum applied: WF 5.2900 in 1 piece.'
+    """
+    return f"Optimum applied: {summary}."
+
+
+# -- the inspector ---------------------------------------------------------------------
+
+#: The verdict before a click.
+INSPECTOR_PROMPT = "Click the plane to inspect a point."
+#: What the joint-space cube shows.
+CUBE_LEGEND = (
+    "<small>Cube: joint space (q1, q2, q3) in [-180°, 180°]; "
+    "blue box C_A (artificial), grey box C_B (physical); manifolds purple "
+    "inside C_A, grey outside; red plane: the what-if lock.</small>"
+)
+#: The what-if text when the failure set is empty.
+NO_WHAT_IF = "No joint of the failure set F may fail."
+#: The pose note when the end-effector handle is out of the arm's reach.
+HANDLE_UNREACHABLE = (
+    "The handle is outside what the arm reaches inside its artificial limits; "
+    "the tool stops at the nearest point it can reach from here."
+)
+#: The failing-joint dropdown's entry when the failure set is empty.
+NO_JOINT = "(no joint in F)"
+_JOINT_LABELS = {f"Joint {j}": j for j in JOINTS}
+
+
+def verdict_heading(xy: Sequence[float], verdicts: str | None = None) -> str:
+    """The inspector's text: the point, then its verdicts (``None``: still computing).
+
+    Examples
+    --------
+    >>> verdict_heading((0, 2))
+    '**Point (0.000, 2.000)** · computing…'
+    """
+    if verdicts is None:
+        return f"{point_heading(xy)} · computing…"
+    return f"{point_heading(xy)}\n\n{verdicts}"
+
+
+def inspect_failed(message: str) -> str:
+    """The inspector's text when the inspection raised.
+
+    Examples
+    --------
+    >>> inspect_failed("boom")
+    '⚠ **Could not inspect the point:** boom'
+    """
+    return f"⚠ **Could not inspect the point:** {message}"
+
+
+def joint_label(joint: int | None) -> str:
+    """The failing-joint dropdown's entry for ``joint`` (``None``: no joint may fail).
+
+    Examples
+    --------
+    >>> joint_label(2), joint_label(None)
+    ('Joint 2', '(no joint in F)')
+    """
+    return NO_JOINT if joint is None else f"Joint {joint}"
+
+
+def joint_options(failures: Sequence[int]) -> tuple[str, ...]:
+    """The failing-joint dropdown's entries for a failure set.
+
+    Examples
+    --------
+    >>> joint_options((2, 3)), joint_options(())
+    (('Joint 2', 'Joint 3'), ('(no joint in F)',))
+    """
+    return tuple(joint_label(j) for j in failures) or (NO_JOINT,)
+
+
+def joint_from_label(label: str) -> int | None:
+    """The joint a dropdown entry names (``None`` for :data:`NO_JOINT`).
+
+    Raises
+    ------
+    ValueError
+        For an entry :func:`joint_label` does not write.
+
+    Examples
+    --------
+    >>> joint_from_label("Joint 3"), joint_from_label(NO_JOINT)
+    (3, None)
+    """
+    if label == NO_JOINT:
+        return None
+    if label not in _JOINT_LABELS:
+        valid = ", ".join([*_JOINT_LABELS, NO_JOINT])
+        raise ValueError(f"joint label must be one of {valid}, got {label!r}")
+    return _JOINT_LABELS[label]

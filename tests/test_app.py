@@ -1,0 +1,133 @@
+"""The app's wiring (ftws.app.Session, main), with a real viser server and no browser."""
+
+from __future__ import annotations
+
+import socket
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+import ftws
+from ftws import gui as gs
+
+FIG1 = gs.PRESETS["Fig. 1"]
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return int(s.getsockname()[1])
+
+
+@pytest.fixture(scope="module")
+def server_session():
+    import viser
+
+    from ftws.app import Session
+
+    server = viser.ViserServer(host="127.0.0.1", port=_free_port(), verbose=False)
+    session = Session(server, FIG1)
+    assert session.worker.wait_idle(30.0)
+    yield session
+    session.close()
+    server.stop()
+
+
+def test_session_draws_the_default_robot(server_session) -> None:
+    session = server_session
+    assert session.frame is not None and session.frame.design == FIG1
+    assert "WF = 9.1 % of W0" in session.gui_readout.content
+    assert "Ready" in session.gui_status.content
+    assert session.gui_artificial[2].value == (-150.0, 150.0)
+
+
+def test_session_edits_clamp_and_write_back(server_session) -> None:
+    session = server_session
+    session.set_physical(3, None)  # checkbox unticked: nothing changes
+    assert session.worker.wait_idle(10.0)
+    assert session.design.physical[2] is None
+    session.set_physical(3, (-120.0, 120.0))
+    assert session.worker.wait_idle(10.0)
+    assert session.design.artificial[2] == (-120.0, 120.0)
+    assert session.gui_artificial[2].value == (-120.0, 120.0)  # the slider shows the clamp
+    assert "Joint 3: artificial limits clamped" in session.gui_status.content
+    session.load_preset("Fig. 2(b)")
+    assert session.worker.wait_idle(10.0)
+    assert session.gui_has_physical[2].value is False
+    assert not session.gui_physical[2].visible
+    assert "split into 2 pieces" in session.gui_readout.content
+
+
+def test_session_latest_slider_value_wins(server_session) -> None:
+    session = server_session
+    for half in np.linspace(150, 100, 40):
+        session.set_artificial(3, (-half, half))
+    assert session.worker.wait_idle(10.0)
+    assert session.frame is not None and session.frame.design.artificial[2] == (-100.0, 100.0)
+    assert "WF = 38.9 % of W0" in session.gui_readout.content
+
+
+def test_session_rewrites_only_the_layers_that_changed(server_session) -> None:
+    session = server_session
+    session.set_artificial(3, (-149.0, 149.0))
+    assert session.worker.wait_idle(10.0)
+    nodes = dict(session.scene_writer.nodes)
+    written = session.nodes_written
+    session.set_artificial(3, (-148.0, 148.0))
+    assert session.worker.wait_idle(10.0)
+    # W0, W3 and WF: fill and edge each; W1, W2 and the arm (q3 = 0) are untouched.
+    assert session.nodes_written - written == 6
+    assert all(session.scene_writer.nodes[key] is node for key, node in nodes.items())  # in place
+    frame = session.frame
+    assert frame is not None
+    for name in ftws.REGION_NAMES:
+        node = session.scene_writer.nodes[f"/{name}/fill"]
+        np.testing.assert_array_equal(node.vertices, frame.layers[name].vertices)
+        np.testing.assert_array_equal(node.faces, frame.layers[name].faces)
+        segments = frame.layers[name].segments
+        points = session.scene_writer.nodes[f"/{name}/edge"].points
+        np.testing.assert_array_equal(points[: len(segments)], segments)
+        np.testing.assert_array_equal(
+            points[len(segments) :], segments[[-1] * (len(points) - len(segments))]
+        )
+    session.set_artificial(3, (-150.0, 150.0))
+    assert session.worker.wait_idle(10.0)
+
+
+def test_main_rejects_a_bad_design_file(tmp_path, capsys) -> None:
+    from ftws.app import main
+
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"links": [1, 2, 1]}')
+    with pytest.raises(SystemExit) as exc:
+        main(["--design", str(bad)])
+    assert exc.value.code == 2
+    assert "missing the key 'artificial'" in capsys.readouterr().err
+
+
+def test_console_script_opens_a_design_and_prints_the_url(tmp_path) -> None:
+    design_file = tmp_path / "fig2b.json"
+    design_file.write_text(gs.PRESETS["Fig. 2(b)"].to_json())
+    port = _free_port()
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "ftws.app", "--port", str(port), "--design", str(design_file)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
+    try:
+        assert proc.stdout is not None
+        lines = []
+        deadline = time.monotonic() + 30.0
+        while time.monotonic() < deadline:
+            line = proc.stdout.readline()
+            lines.append(line)
+            if "running at" in line or not line:
+                break
+        assert f"ftws-gui running at http://127.0.0.1:{port}" in "".join(lines)
+    finally:
+        proc.terminate()
+        proc.wait(10.0)

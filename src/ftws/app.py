@@ -82,7 +82,7 @@ class Session:
         self.target = target
         # Guards design, point, visibility and scene writes. Re-entrant because
         # writing handle.value runs that handle's callbacks synchronously.
-        self._lock = threading.RLock()
+        self._state_lock = threading.RLock()
         self.design = design
         self.frame: Frame | None = None
         self.point: tuple[float, float] | None = None
@@ -128,12 +128,12 @@ class Session:
 
     def locked(self) -> contextlib.AbstractContextManager[bool]:
         """The session's (re-entrant) lock, to hold while using its state or handles."""
-        return self._lock
+        return self._state_lock
 
     @contextlib.contextmanager
     def batch(self) -> Iterator[None]:
         """Hold the lock and send the block's GUI and scene writes at once."""
-        with self._lock:
+        with self._state_lock:
             with self.target.atomic():
                 yield
             self.target.flush()
@@ -148,12 +148,12 @@ class Session:
 
     def draw_arm(self, points: npt.NDArray[np.float64], reach: float) -> None:
         """Draw the arm through ``points`` (base to tool)."""
-        with self._lock:
+        with self._state_lock:
             self.scene_writer.draw_arm(points, reach)
 
     def fit_camera(self) -> None:
         """Look straight down at the plane, the current design's whole reach in view."""
-        self._fit_camera(self.design.reach)
+        self._fit_view(self.design.reach)
 
     # -- GUI construction (generated from data) ----------------------------------
     def _build_gui(self) -> None:
@@ -298,21 +298,21 @@ class Session:
 
     def set_physical(self, joint: int, value: Sequence[float] | None) -> None:
         """Set (or, with ``None``, clear) the physical limits of ``joint``, as its controls do."""
-        with self._lock:
+        with self._state_lock:
             self.gui_has_physical[joint - 1].value = value is not None
             if value is not None:
                 self.gui_physical[joint - 1].value = tuple(value)
             self._on_physical(joint, value, time.perf_counter())
 
     def _edit(self, change: Callable[[Design], Design], arrival: float, keep: Any = None) -> None:
-        with self._lock:
+        with self._state_lock:
             design, note = clamp_design(change(self.design))
             self._submit(design, note, arrival, keep=keep)
 
     def _submit(
         self, design: Design, note: str, arrival: float, refit: bool = False, keep: Any = None
     ) -> None:
-        with self._lock:
+        with self._state_lock:
             self.design = design
             self._sync_handles(design, keep)
             if refit:
@@ -342,7 +342,7 @@ class Session:
         self._submit(PRESETS[name], texts.preset_note(name), time.perf_counter(), refit=True)
 
     def _on_layer(self, name: str, value: bool, arrival: float) -> None:
-        with self._lock:
+        with self._state_lock:
             self.visible[name] = bool(value)
             self.scene_writer.set_visible(name, bool(value))
             frame = self.frame
@@ -351,7 +351,7 @@ class Session:
 
     # -- files -----------------------------------------------------------------------
     def _on_save(self, event: Any) -> None:
-        with self._lock:
+        with self._state_lock:
             text = self.design.to_json()
         event.client.send_file_download("ftws-design.json", text.encode(), save_immediately=True)
 
@@ -370,7 +370,7 @@ class Session:
         if frame is None:
             self._set_status(texts.NOTHING_TO_EXPORT)
             return
-        with self._lock:
+        with self._state_lock:
             layers = tuple(n for n in REGION_NAMES if self.visible[n])
             candidates = self.visible[CANDIDATES_LAYER]
             point = self.point
@@ -402,7 +402,7 @@ class Session:
 
     def click(self, point: tuple[float, float]) -> None:
         """Test and inspect ``point`` of the plane (what a click there does)."""
-        with self._lock:
+        with self._state_lock:
             self.point = (float(point[0]), float(point[1]))
             frame = self.frame
             if frame is not None:
@@ -422,7 +422,7 @@ class Session:
     def _publish(self, frame: Frame) -> None:
         reach = frame.design.reach
         writer = self.scene_writer
-        with self._lock, self.target.atomic():
+        with self._state_lock, self.target.atomic():
             for name in REGION_NAMES:
                 writer.draw_layer(frame.layers[name], reach, self.visible[name])
             writer.draw_candidates(frame.candidates, reach, self.visible[CANDIDATES_LAYER])
@@ -430,7 +430,7 @@ class Session:
             self._draw_point(frame)
             writer.fit_grid(reach)
             if needs_refit(reach, self._fitted_reach):
-                self._fit_camera(reach)
+                self._fit_view(reach)
             self.frame = frame
             for on_frame in self._subscribers:
                 on_frame(frame)
@@ -450,7 +450,7 @@ class Session:
     def _set_busy(self, busy: bool) -> None:
         self.gui_busy.visible = busy
 
-    def _fit_camera(self, reach: float) -> None:
+    def _fit_view(self, reach: float) -> None:
         """Look straight down at the plane, up = +y, the whole reach in view."""
         self._fitted_reach = reach
         camera = self.camera

@@ -187,7 +187,7 @@ class InspectorPanel:
                 slider.value = self.pose_deg[k]
             self.gui_pose_note.content = note
             if frame is not None:
-                self._draw_arm(frame.design.reach)
+                self._redraw_arm(frame.design.reach)
                 self._place_handle()
 
     def _on_drag_toggle(self, event: Any) -> None:
@@ -341,7 +341,7 @@ class InspectorPanel:
             self.gui_lock.min, self.gui_lock.max = lo, hi
             self.lock_deg = min(max(self.lock_deg, lo), hi)
             self.gui_lock.value = self.lock_deg
-        self._draw_arm(design.reach)
+        self._redraw_arm(design.reach)
         self._place_handle()
         if self.point is not None:
             self._resubmit(frame)
@@ -383,7 +383,7 @@ class InspectorPanel:
             self._animate_what_if()
 
     # -- drawing -------------------------------------------------------------------------
-    def _draw_arm(self, reach: float) -> None:
+    def _redraw_arm(self, reach: float) -> None:
         arm = arm_points(self.session.design.links, self.shown_q)
         self.session.draw_arm(arm, reach)
         what = None if self.view is None else self.view.what_if
@@ -432,7 +432,7 @@ class InspectorPanel:
                 if generation != self._animation or self.point is None or self._closed:
                     return
                 self.shown_q = np.asarray(q, dtype=float)
-                self._draw_arm(self.session.design.reach)
+                self._redraw_arm(self.session.design.reach)
                 self._place_handle()
             time.sleep(pause)
 

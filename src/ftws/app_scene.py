@@ -58,6 +58,8 @@ class SceneWriter:
         self._sent: dict[str, tuple[object, float]] = {}
         self.nodes_written = 0
         self.grid_reach = 0.0
+        # The arm's points and reach as last drawn.
+        self._arm: tuple[npt.NDArray[np.float64], float] | None = None
 
     def setup(self, reach: float, on_click: Callable[[Any], None]) -> None:
         """Flat, unshaded colours (one ambient light), the click handler and the grid."""
@@ -69,7 +71,12 @@ class SceneWriter:
         self.draw_grid(reach)
 
     def shown(self, key: str) -> object | None:
-        """The data node ``key`` shows now (``None`` for a node never drawn)."""
+        """The data node ``key`` shows now (``None`` for a node never drawn).
+
+        For a layer's node, the array it was sent; for ``"/arm/links"``, the arm's points.
+        """
+        if key == "/arm/links":
+            return None if self._arm is None else self._arm[0]
         sent = self._sent.get(key)
         return None if sent is None else sent[0]
 
@@ -241,8 +248,8 @@ class SceneWriter:
 
     def draw_arm(self, arm: npt.NDArray[np.float64], reach: float) -> None:
         """The arm through ``arm`` (base to tool): its links, then its joints as dots in rims."""
-        sent = self._sent.get("/arm/links")
-        if sent is not None and sent[1] == reach and np.array_equal(sent[0], arm):  # type: ignore[arg-type]  # sent[0] is the array stored below
+        shown = self._arm
+        if shown is not None and shown[1] == reach and np.array_equal(shown[0], arm):
             return  # e.g. a symmetric A3 drag keeps the arm at q3 = 0
         scene = self.scene
         arm_z = layout.ARM_Z * reach
@@ -279,7 +286,7 @@ class SceneWriter:
                 node.points = arm[1:]
                 node.point_size = size * reach
                 node.position = (0.0, 0.0, arm_z * lift)
-        self._sent["/arm/links"] = (arm.copy(), reach)
+        self._arm = (arm.copy(), reach)
         self.nodes_written += 3
 
     def draw_marker(self, point: tuple[float, float], reach: float) -> None:

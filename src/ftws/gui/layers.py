@@ -14,7 +14,7 @@ import threading
 from collections import OrderedDict
 from collections.abc import Callable, Hashable, Sequence
 from dataclasses import dataclass
-from typing import TypeVar
+from typing import TypeVar, cast
 
 import numpy as np
 import numpy.typing as npt
@@ -118,7 +118,7 @@ class LayerCache:
         if max_regions < 1:
             raise ValueError(f"max_regions must be >= 1, got {max_regions!r}")
         self._max_regions = max_regions
-        self._lock = threading.Lock()
+        self._entries_lock = threading.Lock()
         # region_key(region) -> {what: value}
         self._entries: OrderedDict[Hashable, dict[str, object]] = OrderedDict()
         # The last candidate array, with the region keys and resolution it joins.
@@ -131,15 +131,15 @@ class LayerCache:
 
     def _get(self, region: Region, what: str, build: Callable[[], _T]) -> _T:
         key = region_key(region)
-        with self._lock:
+        with self._entries_lock:
             entry = self._entries.get(key)
             if entry is not None:
                 self._entries.move_to_end(key)
                 if what in entry:
                     self.hits += 1
-                    return entry[what]  # type: ignore[return-value]  # stored by build() below
+                    return cast(_T, entry[what])  # what build() stored below
         value = build()
-        with self._lock:
+        with self._entries_lock:
             self.builds += 1
             self._entries.setdefault(key, {})[what] = value
             self._entries.move_to_end(key)
@@ -165,7 +165,7 @@ class LayerCache:
         """
         regions = tuple(ws.regions[name] for name in names)
         keys = tuple(region_key(region) for region in regions)
-        with self._lock:
+        with self._entries_lock:
             joined = self._joined
         if joined is not None and joined[1] == ws.max_error and joined[0] == keys:
             return joined[2]
@@ -178,6 +178,6 @@ class LayerCache:
 
         parts = [self._get(region, what, build(name)) for name, region in zip(names, regions)]
         out = np.concatenate([np.zeros((0, 2, 3), np.float32), *parts])
-        with self._lock:
+        with self._entries_lock:
             self._joined = (keys, ws.max_error, out)
         return out

@@ -131,3 +131,69 @@ def test_console_script_opens_a_design_and_prints_the_url(tmp_path) -> None:
     finally:
         proc.terminate()
         proc.wait(10.0)
+
+
+def test_session_implements_the_session_interface(server_session) -> None:
+    from ftws.gui.session import SessionInterface
+
+    members = [
+        name for name in vars(SessionInterface) if not name.startswith("_") and name not in ("mro",)
+    ]
+    assert {"design", "frame", "locked", "batch", "submit", "subscribe", "draw_arm"} <= set(members)
+    for name in members:
+        assert hasattr(server_session, name), name
+    assert server_session.name == "server" and server_session.camera is None
+
+
+def test_a_panel_needs_only_the_session_interface() -> None:
+    """The studies panel on a minimal stand-in session: no ftws.app.Session involved."""
+    import contextlib
+    import threading
+
+    import viser
+
+    from ftws.app_studies import StudiesPanel
+
+    class Stub:
+        def __init__(self, server: viser.ViserServer) -> None:
+            self.gui, self.scene, self.camera, self.name = server.gui, server.scene, None, "stub"
+            self.design, self.frame = FIG1, None
+            self.lock = threading.RLock()
+            self.subscribers: list = []
+            self.submitted: list = []
+
+        def locked(self):
+            return self.lock
+
+        @contextlib.contextmanager
+        def batch(self):
+            with self.lock:
+                yield
+
+        def submit(self, design, note=""):
+            self.submitted.append((design, note))
+
+        def subscribe(self, on_frame):
+            self.subscribers.append(on_frame)
+
+        def draw_arm(self, points, reach):
+            pass
+
+        def fit_camera(self):
+            pass
+
+    server = viser.ViserServer(host="127.0.0.1", port=_free_port(), verbose=False)
+    try:
+        stub = Stub(server)
+        panel = StudiesPanel(stub)
+        assert stub.subscribers == [panel.on_frame]
+        for half in (150.0, 120.0):
+            frame = gs.build_frame(gs.UpdateRequest(gs.with_artificial(FIG1, 3, (-half, half))))
+            for on_frame in stub.subscribers:
+                on_frame(frame)
+        x, area, _ = (np.asarray(v) for v in panel.gui_plot.data)
+        assert x.tolist() == [120.0, 150.0] and panel.curve.vary == "A3"
+        assert area[0] == pytest.approx(frame.workspace.area("WF"), rel=1e-12)
+        panel.close()
+    finally:
+        server.stop()

@@ -7,6 +7,7 @@ import shapely
 
 import ftws
 from ftws import gui as gs
+from ftws.names import JOINTS
 
 from ._helpers import FIG1
 from ._helpers import design as _design
@@ -58,3 +59,59 @@ def test_legend_has_a_swatch_of_each_layer_colour() -> None:
 def test_hex_to_rgb_rejects_bad_colours() -> None:
     with pytest.raises(ValueError, match="color must be '#RRGGBB'"):
         gs.hex_to_rgb("#fff")
+
+
+def test_joint_labels_round_trip() -> None:
+    for joint in JOINTS:
+        assert gs.joint_from_label(gs.joint_label(joint)) == joint
+    assert gs.joint_from_label(gs.NO_JOINT) is None
+    assert gs.joint_options(()) == (gs.NO_JOINT,)
+    with pytest.raises(ValueError, match="joint label must be one of Joint 1, Joint 2"):
+        gs.joint_from_label("Joint 4")
+
+
+def test_status_lines() -> None:
+    ready = gs.ready_status("", 0.0123, (0.0, 0.0, 0))
+    assert ready.startswith("✓ Ready.") and "computed in 12 ms" in ready
+    assert "latency" not in ready  # no timings yet
+    noted = gs.ready_status("Preset Fig. 1 loaded.", 0.01, (0.02, 0.04, 7))
+    assert noted.startswith("ℹ Preset Fig. 1 loaded.") and "p95 40 ms over 7" in noted
+    assert gs.status_markdown(gs.invalid_design("x")) == "**Status:** ⚠ **Invalid design:** x"
+    assert gs.loaded_note("a.json", "Joint 3: clamped.") == "Loaded a.json. Joint 3: clamped."
+
+
+def test_optimiser_texts() -> None:
+    from types import SimpleNamespace
+
+    result = SimpleNamespace(
+        area=5.29,
+        components=1,
+        artificial=((-11.0, 11.0), (-100.0, 100.0), (-99.5, 99.5)),
+        links=(1.0, 2.0, 1.0),
+        evaluations=40,
+        seconds=2.5,
+        stopped=False,
+        success=True,
+    )
+    summary = gs.optimum_summary(result, (1.0, 2.0, 1.0))  # type: ignore[arg-type]
+    assert summary == (
+        "WF 5.2900 in 1 piece with A1 = [-11.00, 11.00]°, A2 = [-100.00, 100.00]°, "
+        "A3 = [-99.50, 99.50]°"
+    )
+    moved = gs.optimum_summary(result, (1.0, 1.0, 1.0))  # type: ignore[arg-type]
+    assert moved.endswith(", L = 1.000, 2.000, 1.000")
+    done = gs.optimise_ended(result, summary)  # type: ignore[arg-type]
+    assert done == f"Optimum (40 designs in 2.5 s): {summary}."
+    result.stopped = True
+    assert gs.optimise_ended(result, summary).endswith("Sliders unchanged.")  # type: ignore[arg-type]
+    result.stopped, result.success = False, False
+    assert gs.optimise_ended(result, summary).startswith("No design with WF in one piece")  # type: ignore[arg-type]
+
+
+def test_colours_come_from_the_palette() -> None:
+    styles = gs.layer_styles()
+    for name in ftws.REGION_NAMES:
+        assert styles[name].color == ftws.palette.REGION_COLORS[name]
+    assert styles[gs.CANDIDATES_LAYER].color == ftws.palette.CANDIDATE_COLOR
+    assert gs.WF_COLOR == ftws.palette.WF_COLOR
+    assert gs.CUBE_CA_RGB == gs.hex_to_rgb(ftws.palette.REGION_COLORS["W0"])

@@ -203,7 +203,7 @@ def _report(
 ) -> None:
     ms = 1e3
     mesher = "earcut" if importlib.util.find_spec("mapbox_earcut") else "constrained Delaunay"
-    print(f"  fill meshes by {mesher} (ftws.gui_state.mesh_from_geometry, method='auto')")
+    print(f"  fill meshes by {mesher} (ftws.gui.meshes.mesh_from_geometry, method='auto')")
     print(
         f"  load average {load:.2f} at the start ({os.cpu_count()} cores); process CPU "
         f"{ms * cpu / max(1, stats.computations):.1f} ms per update (less sensitive to load)"

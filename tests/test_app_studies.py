@@ -1,8 +1,8 @@
 """The GUI's design-studies wiring, on a real viser server without a browser.
 
-The pure logic (curves, parameters, the jobs) is tested in test_gui_studies.py;
-here a :class:`ftws.app.Session` is built on a server, as the benchmark does,
-and driven through the same methods its buttons and sliders call.
+The pure logic (curves, parameters, the jobs) is tested in tests/gui/ (test_studies,
+test_jobs, test_parameters); here a :class:`ftws.app.Session` is built on a server,
+as the benchmark does, and driven through the same methods its buttons and sliders call.
 """
 
 from __future__ import annotations

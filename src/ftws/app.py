@@ -53,7 +53,7 @@ from .gui.design import (
 from .gui.design_file import design_from_json
 from .gui.frame import Frame, UpdateRequest, build_frame
 from .gui.layers import LayerCache
-from .gui.layout import FOV_RAD, camera_height, camera_view, needs_refit, plane_edge
+from .gui.layout import FOV_RAD, camera_view, needs_refit, plane_edge
 from .gui.presets import DEFAULT_PRESET, PRESETS
 from .gui.style import CANDIDATES_LAYER, LAYER_NAMES, layer_styles
 from .gui.worker import LatestWorker, WorkerStats
@@ -496,11 +496,11 @@ def make_server(
     """
     server = viser.ViserServer(host=host, port=port, verbose=False)
     server.scene.world_axes.visible = False
-    height = camera_height(design.reach, FOV_RAD, 1.0)
+    pose = camera_view("Workspace", design.reach, FOV_RAD)
     server.initial_camera.fov = FOV_RAD
-    server.initial_camera.position = (0.0, 0.0, height)
-    server.initial_camera.look_at = (0.0, 0.0, 0.0)
-    server.initial_camera.up = (0.0, 1.0, 0.0)
+    server.initial_camera.position = pose.position
+    server.initial_camera.look_at = pose.look_at
+    server.initial_camera.up = pose.up
     sessions: dict[int, Session] = {}
 
     @server.on_client_connect

@@ -39,7 +39,6 @@ from .gui.constants import (
     LINK_RANGE,
     LINK_STEP,
     LINK_TYPED_STEP,
-    RAY_PARALLEL_TOL,
 )
 from .gui.design import (
     Design,
@@ -53,7 +52,7 @@ from .gui.design import (
 from .gui.design_file import design_from_json
 from .gui.frame import Frame, UpdateRequest, build_frame
 from .gui.layers import LayerCache
-from .gui.layout import FOV_RAD, camera_view, needs_refit, plane_edge
+from .gui.layout import FOV_RAD, camera_view, needs_refit, plane_edge, plane_point
 from .gui.presets import DEFAULT_PRESET, PRESETS
 from .gui.style import CANDIDATES_LAYER, LAYER_NAMES, layer_styles
 from .gui.worker import LatestWorker, WorkerStats
@@ -388,17 +387,10 @@ class Session:
 
     # -- clicking the plane ------------------------------------------------------------
     def _on_click(self, event: Any) -> None:
-        origin = np.asarray(event.ray_origin, dtype=float)
-        direction = np.asarray(event.ray_direction, dtype=float)
-        if abs(direction[2]) < RAY_PARALLEL_TOL:
-            return
-        t = -origin[2] / direction[2]
-        if t < 0:
-            return
-        hit = origin + t * direction
-        if hit[0] > plane_edge(self.design.reach):
-            return  # the joint-space cube's side of the scene, not the plane
-        self.click((float(hit[0]), float(hit[1])))
+        hit = plane_point(event.ray_origin, event.ray_direction)
+        if hit is None or hit[0] > plane_edge(self.design.reach):
+            return  # missed the plane, or the joint-space cube's side of the scene
+        self.click(hit)
 
     def click(self, point: tuple[float, float]) -> None:
         """Test and inspect ``point`` of the plane (what a click there does)."""

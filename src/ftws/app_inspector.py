@@ -25,7 +25,7 @@ from __future__ import annotations
 import math
 import threading
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 import numpy as np
@@ -165,7 +165,7 @@ class InspectorPanel:
         return lock_range(self.session.design, self.joint)
 
     # -- events --------------------------------------------------------------------------
-    def _on_pose_slider(self, k: int) -> Any:  # a callback factory
+    def _on_pose_slider(self, k: int) -> Callable[[Any], None]:
         def callback(event: Any) -> None:
             if event.client is None:
                 return

@@ -61,3 +61,10 @@ def test_layers_stack_in_order_and_the_grid_covers_the_view() -> None:
     assert gs.GRID_Z < 0 < gs.ARM_Z
     for reach in (0.3, 4.0, 15.0):
         assert gs.grid_extent(reach) >= gs.FIT_MARGIN * reach
+
+
+def test_a_click_ray_meets_the_plane_once_or_never() -> None:
+    assert gs.plane_point((1.0, -2.0, 4.0), (0.5, 0.0, -1.0)) == pytest.approx((3.0, -2.0))
+    assert gs.plane_point((1.0, -2.0, 4.0), (0.5, 0.0, 1.0)) is None  # away from the plane
+    assert gs.plane_point((1.0, -2.0, 4.0), (1.0, 0.0, 0.0)) is None  # along it
+    assert gs.plane_point((0.0, 0.0, 0.0), (0.0, 1.0, -1.0)) == (0.0, 0.0)  # on it already

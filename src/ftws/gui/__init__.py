@@ -107,6 +107,7 @@ from .layout import (
     layer_height,
     needs_refit,
     plane_edge,
+    plane_point,
 )
 from .meshes import (
     MESH_METHODS,
@@ -365,6 +366,7 @@ __all__ = [
     "percentile",
     "PIECES_COLOR",
     "plane_edge",
+    "plane_point",
     "plot_title",
     "point_heading",
     "POINT_PROMPT",

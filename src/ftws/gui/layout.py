@@ -16,7 +16,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ..names import FAILURE_TOLERANT, POST_FAILURE, PRE_FAILURE
-from .constants import REACH_TOL
+from .constants import RAY_PARALLEL_TOL, REACH_TOL
 from .style import CANDIDATES_LAYER
 
 __all__ = [
@@ -50,6 +50,7 @@ __all__ = [
     "layer_height",
     "needs_refit",
     "plane_edge",
+    "plane_point",
 ]
 
 #: Half the fitted view spans this many reaches: the disc the arm reaches, plus a margin.
@@ -242,6 +243,32 @@ def plane_edge(reach: float) -> float:
     """
     cube = cube_frame(reach)
     return cube.center[0] - cube.half
+
+
+def plane_point(origin: npt.ArrayLike, direction: npt.ArrayLike) -> tuple[float, float] | None:
+    """Where a click's ray meets the plane ``z = 0``; ``None`` if it runs along it or away.
+
+    Parameters
+    ----------
+    origin, direction : array_like, shape (3,)
+        The ray from the camera, as viser reports a click.
+
+    Examples
+    --------
+    >>> plane_point((1.0, 2.0, 5.0), (0.0, 0.0, -1.0))
+    (1.0, 2.0)
+    >>> plane_point((1.0, 2.0, 5.0), (0.0, 0.0, 1.0)) is None  # looking away from the plane
+    True
+    """
+    o = np.asarray(origin, dtype=float)
+    d = np.asarray(direction, dtype=float)
+    if abs(d[2]) < RAY_PARALLEL_TOL:
+        return None
+    t = -o[2] / d[2]
+    if t < 0:
+        return None
+    hit = o + t * d
+    return (float(hit[0]), float(hit[1]))
 
 
 def camera_view(name: str, reach: float, fov: float, aspect: float = 1.0) -> CameraPose:

@@ -1,8 +1,8 @@
 """The GUI's design-studies wiring, on a real viser server without a browser.
 
-The pure logic (curves, parameters, the jobs) is tested in test_gui_studies.py;
-here a :class:`ftws.app.Session` is built on a server, as the benchmark does,
-and driven through the same methods its buttons and sliders call.
+The pure logic (curves, parameters, the jobs) is tested in tests/gui/ (test_studies,
+test_jobs, test_parameters); here a :class:`ftws.app.Session` is built on a server,
+as the benchmark does, and driven through the same methods its buttons and sliders call.
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from ftws import compute
-from ftws import gui_state as gs
+from ftws import gui as gs
 from ftws.app import Session
 
 
@@ -101,7 +101,7 @@ def test_optimise_cancel_keeps_the_design(session: Session) -> None:
 def test_optimise_reports_bad_options(session: Session) -> None:
     panel = session.studies
     design, _ = gs.clamp_design(gs.with_physical(session.design, 3, (10.0, 170.0)))
-    session._submit(design, "", time.perf_counter())
+    session.submit(design)
     # Symmetric limits +-a need 0 inside B3; optimize says so from its process.
     job = panel.start_optimise()
     assert job is not None and job.join(120.0)

@@ -460,15 +460,15 @@ def _failing_intervals(
     pieces = _intersect(per_branch[0], per_branch[1], allow_point=span == 0)
     # Join touching pieces; evaluate each joined interval inside its widest piece.
     joined: list[list[float]] = []
-    for a, b in pieces:
-        sample = a + GOLDEN * (b - a)
-        if joined and a <= joined[-1][1]:
+    for start_u, stop_u in pieces:
+        inner = start_u + GOLDEN * (stop_u - start_u)
+        if joined and start_u <= joined[-1][1]:
             last = joined[-1]
-            if b - a > last[3]:
-                last[2], last[3] = sample, b - a
-            last[1] = max(last[1], b)
+            if stop_u - start_u > last[3]:
+                last[2], last[3] = inner, stop_u - start_u
+            last[1] = max(last[1], stop_u)
         else:
-            joined.append([a, b, sample, b - a])
+            joined.append([start_u, stop_u, inner, stop_u - start_u])
     if interval.is_full and len(joined) > 1 and joined[0][0] == 0 and joined[-1][1] == span:
         first, last = joined.pop(0), joined[-1]
         if first[3] > last[3]:
@@ -502,7 +502,7 @@ def _check_path(path: npt.ArrayLike) -> Complex:
 def _check_joint(joint: object) -> int:
     if isinstance(joint, bool) or joint not in (1, 2, 3):
         raise ValueError(f"joint must be 1, 2 or 3, got {joint!r}")
-    return int(joint)  # type: ignore[call-overload]
+    return int(joint)
 
 
 def _cause_text(cause: int, ranges: Sequence[JointLimits]) -> str:

@@ -104,7 +104,7 @@ def _points_from(value: object) -> Array:
     if kind is not None:
         if kind not in ("Point", "MultiPoint"):
             raise ValueError(f"Task.points: expected a Point or MultiPoint, got a {kind}")
-        if value.is_empty:  # type: ignore[attr-defined]
+        if shapely.is_empty(value):
             raise ValueError("Task.points is empty: a task needs at least one point")
         value = shapely.get_coordinates(value)
     return _as_coordinates(value, "Task.points")
@@ -136,9 +136,10 @@ def _area_from(value: object) -> tuple[Array, tuple[Array, ...]]:
     if kind is not None:
         if kind != "Polygon":
             raise ValueError(f"Task.area: expected a Polygon, got a {kind}")
-        if value.is_empty:  # type: ignore[attr-defined]
+        if shapely.is_empty(value):
             raise ValueError("Task.area is empty: a task needs at least one point")
-        poly: shapely.Polygon = value  # type: ignore[assignment]
+        assert isinstance(value, shapely.Polygon)  # _geometry_types said so
+        poly = value
         exterior = _ring(_as_coordinates(shapely.get_coordinates(poly.exterior), "Task.area"))
         for k, ring in enumerate(poly.interiors):
             holes.append(
@@ -744,7 +745,7 @@ def check_task(ws: Workspace, task: Task, *, after_failure: bool = True) -> Task
         PointReason(
             point=(float(xy[0]), float(xy[1])),
             index=index,
-            verdicts=MappingProxyType(ws.explain(xy)),
+            verdicts=MappingProxyType(ws.explain((float(xy[0]), float(xy[1])))),
         )
         for index, xy in explain_points[:MAX_EXPLAINED]
     )

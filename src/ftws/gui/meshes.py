@@ -16,7 +16,7 @@ from types import ModuleType
 
 import numpy as np
 import numpy.typing as npt
-import shapely  # type: ignore[import-untyped]  # shapely 2 ships no type hints
+import shapely
 
 _earcut: ModuleType | None
 try:  # optional: a faster triangulator for the fill meshes (see mesh_from_geometry)

@@ -8,12 +8,26 @@
 
 from .boundaries import Arc, ParamCurve, Piece, candidates, candidates_w0, candidates_wi
 from .design import OptimizeResult, SweepRow, optimize, sweep, sweep_figure, sweep_values
+from .geojson import save_geojson, workspace_geojson
 from .inspector import WhatIf, what_if
 from .kinematics import forward_kinematics, ik_2r, jacobian, joint_positions, null_vector
 from .membership import in_w0, in_wi, region_contains
 from .regions import BoundaryPiece, Region
 from .robot import REGION_NAMES, JointLimits, Robot
 from .selfmotion import NullTrace, SelfMotionManifold, preimage, trace_null_vector
+from .tolerance import (
+    ToleranceCell,
+    ToleranceMap,
+    check_failure_probability,
+    expected_area,
+    failure_weights,
+    intersection_region,
+    probability_from_rates,
+    survival,
+    tolerance_map,
+    tolerated,
+    tolerated_sets,
+)
 from .workspace import Verdict, Workspace, compute, compute_robot
 
 __all__ = [
@@ -31,27 +45,40 @@ __all__ = [
     "Region",
     "Robot",
     "SelfMotionManifold",
+    "ToleranceCell",
+    "ToleranceMap",
     "Workspace",
     "candidates",
     "candidates_w0",
     "candidates_wi",
+    "check_failure_probability",
     "compute",
     "compute_robot",
+    "expected_area",
+    "failure_weights",
     "forward_kinematics",
     "ik_2r",
     "in_w0",
     "in_wi",
+    "intersection_region",
     "jacobian",
     "joint_positions",
     "null_vector",
     "optimize",
     "preimage",
+    "probability_from_rates",
     "region_contains",
+    "save_geojson",
+    "survival",
     "sweep",
     "sweep_figure",
     "sweep_values",
+    "tolerance_map",
+    "tolerated",
+    "tolerated_sets",
     "trace_null_vector",
     "what_if",
+    "workspace_geojson",
 ]
 
 __version__ = "0.1.0"

@@ -6,6 +6,7 @@ import threading
 from collections import OrderedDict
 from collections.abc import Callable, Hashable, Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 import numpy.typing as npt
@@ -16,6 +17,9 @@ from .boundaries import Curve, candidates
 from .membership import check_region_name, lock_angle_report, region_contains
 from .regions import BoundaryPiece, Region, build_region, restrict_curve
 from .robot import REGION_NAMES, Robot
+
+if TYPE_CHECKING:
+    from .tolerance import ToleranceMap
 
 __all__ = ["Verdict", "Workspace", "compute", "compute_robot", "clear_cache"]
 
@@ -227,6 +231,132 @@ class Workspace:
             "areas": {name: self.area(name) for name in REGION_NAMES},
             "components": {name: self.components(name) for name in REGION_NAMES},
         }
+
+    # -- failure tolerance map (logic in ftws.tolerance and ftws.geojson) ---------
+    # Imported inside the methods: those modules build on this one.
+    def tolerated(self, xy: npt.ArrayLike) -> npt.NDArray[np.bool_]:
+        """Joints of F whose failure each point survives, (N, 2) -> (N, 3) bool.
+
+        Column ``i - 1`` is joint ``i``; False for joints outside F and for
+        points outside W0. See :func:`ftws.tolerance.tolerated`.
+
+        Examples
+        --------
+        >>> ws = compute((1, 2, 1), [(-11, 11), (-100, 100), (-150, 150)])
+        >>> ws.tolerated([[0.0, 2.1], [3.0, 0.0]]).tolist()
+        [[True, True, True], [True, True, False]]
+        """
+        from .tolerance import tolerated
+
+        return tolerated(self, xy)
+
+    def tolerated_sets(self, xy: npt.ArrayLike) -> list[frozenset[int]]:
+        """Joints of F whose failure each point survives, as frozensets (see :meth:`tolerated`).
+
+        Examples
+        --------
+        >>> ws = compute((1, 2, 1), [(-11, 11), (-100, 100), (-150, 150)])
+        >>> ws.tolerated_sets([[3.9, 0.0], [5.0, 0.0]])
+        [frozenset({1}), frozenset()]
+        """
+        from .tolerance import tolerated_sets
+
+        return tolerated_sets(self, xy)
+
+    def tolerance_map(self) -> ToleranceMap:
+        """W0 partitioned by the set of failures each point survives (exact cell areas).
+
+        See :func:`ftws.tolerance.tolerance_map`.
+
+        Examples
+        --------
+        >>> ws = compute((1, 2, 1), [(-11, 11), (-100, 100), (-150, 150)])
+        >>> tm = ws.tolerance_map()
+        >>> tm.area({1, 2, 3}) == ws.area("WF")
+        True
+        """
+        from .tolerance import tolerance_map
+
+        return tolerance_map(self)
+
+    def survival(
+        self,
+        xy: npt.ArrayLike,
+        failure_probability: Sequence[float] | None = None,
+        *,
+        failure_rates: Sequence[float] | None = None,
+        mission_time: float | None = None,
+    ) -> npt.NDArray[np.float64]:
+        """Probability that each point stays reachable, given that exactly one joint of F fails.
+
+        Joint ``i`` fails with probability ``p_i`` (or ``1 - exp(-rate_i t)``
+        from ``failure_rates`` and ``mission_time``), independently; the
+        failed joint is ``i`` with probability ``w_i = p_i prod_{j != i}
+        (1 - p_j) / sum_k p_k prod_{j != k} (1 - p_j)`` (products over F), and
+        a point of W0 survives with ``sum of w_i over i in F with the point in
+        W_i`` (0 outside W0). See :func:`ftws.tolerance.survival`.
+
+        Examples
+        --------
+        >>> ws = compute((1, 2, 1), [(-11, 11), (-100, 100), (-150, 150)])
+        >>> ws.survival([[0.0, 2.1]], failure_rates=(1e-3, 1e-3, 1e-3), mission_time=10).tolist()
+        [1.0]
+        """
+        from .tolerance import survival
+
+        return survival(
+            self,
+            xy,
+            failure_probability,
+            failure_rates=failure_rates,
+            mission_time=mission_time,
+        )
+
+    def expected_area(
+        self,
+        failure_probability: Sequence[float] | None = None,
+        *,
+        failure_rates: Sequence[float] | None = None,
+        mission_time: float | None = None,
+    ) -> float:
+        """Integral of :meth:`survival` over W0: ``sum_i w_i area(W0 & W_i)``, exact.
+
+        See :func:`ftws.tolerance.expected_area`.
+
+        Examples
+        --------
+        >>> ws = compute((1, 2, 1), [(-11, 11), (-100, 100), (-150, 150)])
+        >>> ws.area("WF") <= ws.expected_area((0.2, 0.1, 0.1)) <= ws.area("W0")
+        True
+        """
+        from .tolerance import expected_area
+
+        return expected_area(
+            self, failure_probability, failure_rates=failure_rates, mission_time=mission_time
+        )
+
+    def to_geojson(
+        self,
+        failure_probability: Sequence[float] | None = None,
+        *,
+        failure_rates: Sequence[float] | None = None,
+        mission_time: float | None = None,
+    ) -> dict[str, object]:
+        """The regions and the tolerance cells as a GeoJSON FeatureCollection (plain data).
+
+        See :func:`ftws.geojson.workspace_geojson`.
+
+        Examples
+        --------
+        >>> ws = compute((1, 2, 1), [(-11, 11), (-100, 100), (-150, 150)])
+        >>> [f["properties"]["name"] for f in ws.to_geojson()["features"]][:5]
+        ['W0', 'W1', 'W2', 'W3', 'WF']
+        """
+        from .geojson import workspace_geojson
+
+        return workspace_geojson(
+            self, failure_probability, failure_rates=failure_rates, mission_time=mission_time
+        )
 
 
 def compute_robot(robot: Robot, *, resolution: float | None = None) -> Workspace:

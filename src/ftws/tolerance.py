@@ -1,0 +1,823 @@
+"""Which joint failures each point survives, the exact map of them, and how likely survival is.
+
+For a point ``x`` of W0, ``S(x) = {i in F : x in W_i}`` is the set of joint
+failures it survives (``F`` is the robot's failure set); WF is where
+``S(x) = F``. The sets partition W0 into *cells*, one per subset ``S`` of
+``F``, bounded by pieces of the regions' boundaries.
+
+Exact areas. For ``T`` a subset of ``F`` let ``I_T = W0 & W_i for i in T``
+(``I_{}`` is W0; for ``T = F`` it is WF). Each ``I_T`` is built the way WF is:
+:func:`ftws.regions.build_region` over the true boundary pieces of its two
+parts ``I_{T - j}`` and ``W_j``, with the exact membership test of the
+intersection, so its area is Green's integral over exact arcs. The cell of
+``S`` then has area ``sum over T >= S of (-1)**(|T| - |S|) * area(I_T)``
+(Moebius inversion over the subsets), exact as well, and the cells' areas sum
+to W0's to rounding.
+
+Polygons. The cells' polygons are the faces of the arrangement of the
+polygon boundaries of W0 and of every ``W_i``, ``i`` in ``F``, each face put
+in the cell of ``S(x)`` at one interior point ``x`` (the exact tests). Faces
+are disjoint, so the cells overlap nowhere; they differ from the exact cells
+only within the chord error.
+
+Probabilities. Given that exactly one joint of ``F`` fails, joint ``i``
+failing with probability ``p_i`` (independently; a failure rate ``r_i`` over
+a mission time ``t`` gives ``p_i = 1 - exp(-r_i t)``), the failed joint is
+``i`` with probability
+
+    w_i = p_i prod_{j in F, j != i} (1 - p_j) / sum_{k in F} p_k prod_{j in F, j != k} (1 - p_j),
+
+a point ``x`` of W0 stays reachable with probability ``sum_{i in S(x)} w_i``
+(0 outside W0), and the expected surviving area is ``sum_i w_i area(W0 & W_i)``.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import threading
+import weakref
+from collections import OrderedDict
+from collections.abc import Hashable, Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from types import MappingProxyType
+from typing import TYPE_CHECKING
+
+import numpy as np
+import numpy.typing as npt
+import shapely
+
+from .membership import in_w0, in_wi
+from .names import JOINTS, N_JOINTS, POST_FAILURE, PRE_FAILURE, post_failure_region
+from .regions import Region, build_region, restrict_curve
+
+if TYPE_CHECKING:
+    from .boundaries import Curve
+    from .workspace import Workspace
+
+__all__ = [
+    "ToleranceCell",
+    "ToleranceMap",
+    "cell_name",
+    "check_failure_probability",
+    "expected_area",
+    "failure_weights",
+    "intersection_region",
+    "probability_from_rates",
+    "survival",
+    "tolerance_map",
+    "tolerated",
+    "tolerated_sets",
+]
+
+Array = npt.NDArray[np.float64]
+Joints = frozenset[int]
+
+#: Cell areas within this many reach**2 of zero are rounding (each is a signed
+#: sum of up to 8 exact Green areas): the cell is empty.
+AREA_ROUNDING = 1e-12
+
+# The intersections I_T, keyed by the very Region objects of their parts (a
+# Region is only ever equal to itself), so ``ftws.workspace.clear_cache()``,
+# which makes the next compute build new parts, also makes these cold.
+_CACHE_SIZE = 64
+_cache: OrderedDict[Hashable, Region] = OrderedDict()
+_cache_lock = threading.Lock()
+# One map per Workspace (it is immutable), for repeated calls on it.
+_maps: weakref.WeakKeyDictionary[Workspace, ToleranceMap] = weakref.WeakKeyDictionary()
+
+
+# -- failure probabilities ----------------------------------------------------
+def _per_joint(values: object, field: str) -> list[float]:
+    """Three finite numbers, one per joint; ``TypeError`` / ``ValueError`` naming ``field``."""
+    if isinstance(values, (str, bytes)) or not hasattr(values, "__len__"):
+        raise ValueError(f"{field} must have {N_JOINTS} values (one per joint), got {values!r}")
+    if len(values) != N_JOINTS:  # type: ignore[arg-type]
+        raise ValueError(
+            f"{field} must have {N_JOINTS} values (one per joint), got {len(values)}: {values!r}"  # type: ignore[arg-type]
+        )
+    out = []
+    for k, value in enumerate(values):  # type: ignore[call-overload]
+        name = f"{field}[{k}] (joint {k + 1})"
+        if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+            raise TypeError(f"{name} must be a number, got {value!r}")
+        number = float(value)
+        if not math.isfinite(number):
+            raise ValueError(f"{name} must be a finite number, got {number!r}")
+        if number < 0.0:
+            raise ValueError(f"{name} must be >= 0, got {number!r}")
+        out.append(number)
+    return out
+
+
+def _check_failures(failures: Iterable[int]) -> tuple[int, ...]:
+    joints = tuple(sorted(_check_joint_set(failures, "failures")))
+    if not joints:
+        raise ValueError(
+            "failures is empty: with no joint that may fail, the probability of "
+            "surviving a failure is undefined"
+        )
+    return joints
+
+
+def check_failure_probability(
+    failure_probability: Sequence[float],
+    failures: Iterable[int] = JOINTS,
+    *,
+    field: str = "failure_probability",
+) -> tuple[float, float, float]:
+    """Check per-joint failure probabilities and return them as three floats.
+
+    Parameters
+    ----------
+    failure_probability : sequence of 3 floats
+        ``p_i``, the probability that joint ``i`` fails (one value per joint of
+        the arm, also for joints outside ``failures``, whose value is unused).
+    failures : iterable of int
+        The failure set ``F``.
+    field : str
+        The name used in error messages.
+
+    Returns
+    -------
+    tuple of 3 floats
+
+    Raises
+    ------
+    ValueError
+        Not three values, NaN or infinite, negative, above 1, all zero over
+        ``F``, two or more joints of ``F`` failing with probability 1 (then
+        "exactly one fails" is impossible), or an empty ``F``.
+    TypeError
+        A value that is not a number.
+
+    Examples
+    --------
+    >>> check_failure_probability([0.2, 0.1, 0])
+    (0.2, 0.1, 0.0)
+    >>> check_failure_probability([0.2, float("nan"), 0])
+    Traceback (most recent call last):
+    ...
+    ValueError: failure_probability[1] (joint 2) must be a finite number, got nan
+    """
+    joints = _check_failures(failures)
+    p = _per_joint(failure_probability, field)
+    for k, value in enumerate(p):
+        if value > 1.0:
+            raise ValueError(f"{field}[{k}] (joint {k + 1}) must be <= 1, got {value!r}")
+    _check_one_can_fail(p, [1.0 - v for v in p], joints, field)
+    return (p[0], p[1], p[2])
+
+
+def _check_one_can_fail(
+    p: Sequence[float], q: Sequence[float], joints: tuple[int, ...], field: str
+) -> None:
+    if all(p[j - 1] == 0.0 for j in joints):
+        raise ValueError(
+            f"{field} must be positive for at least one joint of the failure set "
+            f"{joints}, got {tuple(p)}"
+        )
+    certain = [j for j in joints if q[j - 1] == 0.0]
+    if len(certain) > 1:
+        names = " and ".join(map(str, certain))
+        raise ValueError(
+            f"{field}: joints {names} both fail with probability 1, so exactly one "
+            f"joint failing is impossible; got {tuple(p)}"
+        )
+
+
+def probability_from_rates(
+    failure_rates: Sequence[float], mission_time: float
+) -> tuple[float, float, float]:
+    """Failure probabilities ``p_i = 1 - exp(-rate_i * mission_time)`` (constant rates).
+
+    Parameters
+    ----------
+    failure_rates : sequence of 3 floats
+        Failure rate of each joint, ``>= 0``, per unit of ``mission_time``.
+    mission_time : float
+        Mission length, positive, in the time unit of the rates.
+
+    Returns
+    -------
+    tuple of 3 floats
+
+    Examples
+    --------
+    >>> [round(p, 6) for p in probability_from_rates([1e-3, 0, 2e-3], mission_time=100)]
+    [0.095163, 0.0, 0.181269]
+    >>> probability_from_rates([1e-3, 0, 2e-3], mission_time=0)
+    Traceback (most recent call last):
+    ...
+    ValueError: mission_time must be a positive finite number, got 0.0
+    """
+    rates = _per_joint(failure_rates, "failure_rates")
+    t = _mission_time(mission_time)
+    p = [float(-math.expm1(-r * t)) for r in rates]
+    return (p[0], p[1], p[2])
+
+
+def _mission_time(mission_time: object) -> float:
+    if isinstance(mission_time, bool) or not isinstance(
+        mission_time, (int, float, np.integer, np.floating)
+    ):
+        raise TypeError(f"mission_time must be a number, got {mission_time!r}")
+    t = float(mission_time)
+    if not (math.isfinite(t) and t > 0.0):
+        raise ValueError(f"mission_time must be a positive finite number, got {t!r}")
+    return t
+
+
+def failure_weights(
+    failures: Iterable[int],
+    failure_probability: Sequence[float] | None = None,
+    *,
+    failure_rates: Sequence[float] | None = None,
+    mission_time: float | None = None,
+) -> tuple[float, float, float]:
+    """Probability ``w_i`` that the failed joint is ``i``, given that exactly one joint of F fails.
+
+    Give either ``failure_probability`` (``p_i`` per joint) or
+    ``failure_rates`` with ``mission_time`` (then ``p_i = 1 - exp(-rate_i t)``).
+    Joints fail independently; joints outside ``failures`` never do. Then
+
+        w_i = p_i prod_{j in F, j != i} (1 - p_j) / sum_{k in F} p_k prod_{j in F, j != k} (1 - p_j)
+
+    for ``i`` in ``F`` and ``w_i = 0`` otherwise. This is the one check of
+    failure probabilities that the survival map, the CLI and the optimiser share.
+
+    Parameters
+    ----------
+    failures : iterable of int
+        The failure set ``F`` (non-empty).
+    failure_probability : sequence of 3 floats, optional
+        ``p_i`` in ``[0, 1]``, one per joint.
+    failure_rates : sequence of 3 floats, optional
+        Failure rates ``>= 0``, one per joint.
+    mission_time : float, optional
+        Positive; required with ``failure_rates``.
+
+    Returns
+    -------
+    tuple of 3 floats
+        ``(w_1, w_2, w_3)``, summing to 1.
+
+    Raises
+    ------
+    ValueError
+        Bad values (see :func:`check_failure_probability`), or not exactly one
+        of ``failure_probability`` and ``failure_rates``.
+
+    Examples
+    --------
+    >>> failure_weights((1, 2, 3), [0.5, 0.5, 0.0])
+    (0.5, 0.5, 0.0)
+    >>> failure_weights((2, 3), [0.9, 0.0, 0.0])  # joint 1 is not in F
+    Traceback (most recent call last):
+    ...
+    ValueError: failure_probability must be positive for at least one joint of the failure set (2, 3), got (0.9, 0.0, 0.0)
+    """  # noqa: E501
+    joints = _check_failures(failures)
+    if (failure_probability is None) == (failure_rates is None):
+        raise ValueError(
+            "give exactly one of failure_probability (p_i per joint) or failure_rates "
+            f"(with mission_time), got failure_probability={failure_probability!r}, "
+            f"failure_rates={failure_rates!r}"
+        )
+    if failure_probability is not None:
+        if mission_time is not None:
+            raise ValueError(
+                f"mission_time goes with failure_rates, not with failure_probability; "
+                f"got mission_time={mission_time!r}"
+            )
+        p = check_failure_probability(failure_probability, joints)
+        q = [1.0 - v for v in p]
+    else:
+        if mission_time is None:
+            raise ValueError("failure_rates need a mission_time (p_i = 1 - exp(-rate_i t))")
+        rates = _per_joint(failure_rates, "failure_rates")
+        t = _mission_time(mission_time)
+        p = probability_from_rates(rates, t)
+        q = [math.exp(-r * t) for r in rates]  # 1 - p_i without cancellation
+        _check_one_can_fail(p, q, joints, "failure_rates")
+    certain = [j for j in joints if q[j - 1] == 0.0]
+    w = [0.0, 0.0, 0.0]
+    if certain:
+        w[certain[0] - 1] = 1.0
+        return (w[0], w[1], w[2])
+    # Dividing numerator and denominator by prod_{j in F} (1 - p_j) leaves the odds.
+    odds = {j: p[j - 1] / q[j - 1] for j in joints}
+    total = sum(odds.values())
+    for j, value in odds.items():
+        w[j - 1] = value / total
+    return (w[0], w[1], w[2])
+
+
+# -- points -------------------------------------------------------------------
+def _check_points(xy: npt.ArrayLike) -> Array:
+    try:
+        pts = np.asarray(xy, dtype=float)
+    except (TypeError, ValueError):
+        raise TypeError(f"xy must be numbers of shape (N, 2), got {xy!r}") from None
+    if pts.ndim == 1 and pts.shape == (2,):
+        pts = pts.reshape(1, 2)
+    if pts.ndim != 2 or pts.shape[1] != 2:
+        raise ValueError(f"xy must have shape (N, 2) (or (2,) for one point), got {pts.shape}")
+    bad = np.flatnonzero(~np.isfinite(pts).all(axis=1))
+    if len(bad):
+        raise ValueError(f"xy must be finite, got {pts[bad[0]].tolist()} at row {bad[0]}")
+    return pts
+
+
+def _tolerated(ws: Workspace, pts: Array) -> npt.NDArray[np.bool_]:
+    out = np.zeros((len(pts), N_JOINTS), dtype=bool)
+    inside = np.flatnonzero(ws.contains(PRE_FAILURE, pts))
+    if len(inside):
+        for joint in ws.robot.failures:
+            out[inside, joint - 1] = ws.contains(post_failure_region(joint), pts[inside])
+    return out
+
+
+def tolerated(ws: Workspace, xy: npt.ArrayLike) -> npt.NDArray[np.bool_]:
+    """For each point, the joints of F whose failure it survives, shape (N, 2) -> (N, 3) bool.
+
+    Column ``i - 1`` is joint ``i``: True when the point is in W0 and in
+    ``W_i`` (the exact tests of :meth:`Workspace.contains`). Columns of
+    joints outside the failure set are False, and so are points outside W0.
+
+    Parameters
+    ----------
+    ws : Workspace
+    xy : array_like, shape (N, 2) or (2,)
+        Points, in the units of the link lengths.
+
+    Returns
+    -------
+    ndarray of bool, shape (N, 3)
+
+    Raises
+    ------
+    ValueError
+        Points of the wrong shape, NaN or infinite.
+
+    Examples
+    --------
+    >>> import ftws
+    >>> ws = ftws.compute((1, 2, 1), [(-11, 11), (-100, 100), (-150, 150)], failures=(1, 3))
+    >>> tolerated(ws, [[0.0, 2.1], [3.0, 0.0], [5.0, 0.0]]).tolist()  # joint 2 is not in F
+    [[True, False, True], [True, False, False], [False, False, False]]
+    """
+    return _tolerated(ws, _check_points(xy))
+
+
+def tolerated_sets(ws: Workspace, xy: npt.ArrayLike) -> list[Joints]:
+    """For each point, the set of joints of F whose failure it survives (see :func:`tolerated`).
+
+    Examples
+    --------
+    >>> import ftws
+    >>> ws = ftws.compute((1, 2, 1), [(-11, 11), (-100, 100), (-150, 150)])
+    >>> tolerated_sets(ws, [[0.0, 2.1], [3.9, 0.0], [-2.0, 2.0]])
+    [frozenset({1, 2, 3}), frozenset({1}), frozenset()]
+    """
+    mask = tolerated(ws, xy)
+    return [frozenset(int(j) + 1 for j in np.flatnonzero(row)) for row in mask]
+
+
+def survival(
+    ws: Workspace,
+    xy: npt.ArrayLike,
+    failure_probability: Sequence[float] | None = None,
+    *,
+    failure_rates: Sequence[float] | None = None,
+    mission_time: float | None = None,
+) -> Array:
+    """Probability that each point stays reachable, given that exactly one joint of F fails.
+
+    With ``w_i`` from :func:`failure_weights` (joint ``i`` fails with
+    probability ``p_i``, independently, ``p_i = 1 - exp(-rate_i t)`` from
+    rates), a point ``x`` of W0 survives with probability ``sum of w_i over
+    the joints i of F with x in W_i``; points outside W0 with 0.
+
+    Parameters
+    ----------
+    ws : Workspace
+    xy : array_like, shape (N, 2) or (2,)
+    failure_probability : sequence of 3 floats, optional
+        ``p_i`` per joint, in ``[0, 1]``.
+    failure_rates : sequence of 3 floats, optional
+        Instead of ``failure_probability``: rates per joint, with ``mission_time``.
+    mission_time : float, optional
+
+    Returns
+    -------
+    ndarray, shape (N,)
+
+    Examples
+    --------
+    >>> import ftws
+    >>> ws = ftws.compute((1, 2, 1), [(-11, 11), (-100, 100), (-150, 150)])
+    >>> survival(ws, [[0.0, 2.1], [3.0, 0.0], [0.0, 3.0]], (0.5, 0.25, 0.25)).round(6).tolist()
+    [1.0, 0.8, 0.2]
+    """
+    w = failure_weights(
+        ws.robot.failures,
+        failure_probability,
+        failure_rates=failure_rates,
+        mission_time=mission_time,
+    )
+    return tolerated(ws, xy).astype(float) @ np.array(w)
+
+
+# -- exact intersections ------------------------------------------------------
+def _check_joint_set(joints: Iterable[int], field: str = "joints") -> Joints:
+    if isinstance(joints, (str, bytes)):
+        raise ValueError(f"{field} must be a collection of joints from {JOINTS}, got {joints!r}")
+    try:
+        items = list(joints)
+    except TypeError:
+        raise ValueError(
+            f"{field} must be a collection of joints from {JOINTS}, got {joints!r}"
+        ) from None
+    for joint in items:
+        if isinstance(joint, bool) or joint not in JOINTS:
+            raise ValueError(f"{field}: unknown joint {joint!r}; valid joints are 1, 2, 3")
+    return frozenset(int(j) for j in items)
+
+
+def _true_boundary_curves(region: Region) -> list[Curve]:
+    """The curves a region's intersections can be bounded by (as ``compute_robot`` gives WF)."""
+    # A region whose area came from the arrangement-wide fallback has piece
+    # verdicts that cannot be trusted: hand on all of its candidate curves.
+    if not region.exact_area:
+        return list(region.candidates)
+    return [restrict_curve(bp.curve, bp.piece.ta, bp.piece.tb) for bp in region.boundary]
+
+
+def _intersection_name(joints: Joints) -> str:
+    return "&".join([PRE_FAILURE, *(POST_FAILURE[j - 1] for j in sorted(joints))])
+
+
+def intersection_region(ws: Workspace, joints: Iterable[int]) -> Region:
+    """The exact region ``I_T = W0 & W_i for every i in T`` (``T = joints``).
+
+    ``I_{}`` is W0 itself and, for ``T`` equal to the failure set, ``I_T`` is
+    WF. Otherwise ``I_T`` is built like WF: from the true boundary pieces of
+    ``I_{T - j}`` and ``W_j`` (the ``j`` that gives the fewest curves), each
+    piece classified by the exact membership test of the intersection, the
+    area from Green's theorem on the exact arcs. Results are cached.
+
+    Parameters
+    ----------
+    ws : Workspace
+    joints : iterable of int
+        Any subset of ``(1, 2, 3)``.
+
+    Returns
+    -------
+    Region
+
+    Examples
+    --------
+    >>> import ftws
+    >>> ws = ftws.compute((1, 2, 1), [(-11, 11), (-100, 100), (-150, 150)])
+    >>> region = intersection_region(ws, {3})
+    >>> region.name, bool(region.area <= min(ws.area("W0"), ws.area("W3")))
+    ('W0&W3', True)
+    """
+    return _intersection(ws, _check_joint_set(joints))
+
+
+def _intersection(ws: Workspace, joints: Joints) -> Region:
+    if not joints:
+        return ws.regions[PRE_FAILURE]
+    if joints == frozenset(ws.robot.failures):
+        return ws.regions["WF"]
+    parts = (ws.regions[PRE_FAILURE], *(ws.regions[POST_FAILURE[j - 1]] for j in sorted(joints)))
+    key = (parts, joints, ws.max_error)
+    with _cache_lock:
+        hit = _cache.get(key)
+        if hit is not None:
+            _cache.move_to_end(key)
+            return hit
+    # I_T = I_{T - j} & W_j, so its boundary lies on theirs: pick the j that
+    # hands on the fewest curves.
+    options = []
+    for j in sorted(joints):
+        base = _intersection(ws, joints - {j})
+        curves = _true_boundary_curves(base) + _true_boundary_curves(
+            ws.regions[POST_FAILURE[j - 1]]
+        )
+        options.append((len(curves), j, curves))
+    _, _, curves = min(options, key=lambda option: option[:2])
+    robot = ws.robot
+
+    def member(pts: Array) -> npt.NDArray[np.bool_]:
+        result = in_w0(robot, pts)
+        for joint in sorted(joints):
+            idx = np.flatnonzero(result)
+            if len(idx) == 0:
+                break
+            result[idx] = in_wi(robot, joint, pts[idx])
+        return result
+
+    region = build_region(_intersection_name(joints), curves, member, robot.reach, ws.max_error)
+    with _cache_lock:
+        _cache[key] = region
+        while len(_cache) > _CACHE_SIZE:
+            _cache.popitem(last=False)
+    return region
+
+
+def expected_area(
+    ws: Workspace,
+    failure_probability: Sequence[float] | None = None,
+    *,
+    failure_rates: Sequence[float] | None = None,
+    mission_time: float | None = None,
+) -> float:
+    """Expected area that stays reachable after one joint of F fails: ``sum_i w_i area(W0 & W_i)``.
+
+    The integral of :func:`survival` over W0, exact (Green's theorem on the
+    exact arcs of ``W0 & W_i``). ``w_i`` as in :func:`failure_weights`. Only
+    the intersections with ``w_i > 0`` are built.
+
+    Parameters
+    ----------
+    ws : Workspace
+    failure_probability : sequence of 3 floats, optional
+        ``p_i`` per joint, in ``[0, 1]``.
+    failure_rates : sequence of 3 floats, optional
+        Instead of ``failure_probability``: rates per joint, with ``mission_time``.
+    mission_time : float, optional
+
+    Returns
+    -------
+    float
+        In the square of the link-length unit.
+
+    Examples
+    --------
+    >>> import ftws
+    >>> ws = ftws.compute((1, 2, 1), [(-11, 11), (-100, 100), (-150, 150)])
+    >>> abs(expected_area(ws, (0, 0, 0.1)) - ws.area("WF")) < 1e-12  # W0 & W3 is WF here
+    True
+    >>> expected_area(ws, (0, 0, -0.1))
+    Traceback (most recent call last):
+    ...
+    ValueError: failure_probability[2] (joint 3) must be >= 0, got -0.1
+    """
+    w = failure_weights(
+        ws.robot.failures,
+        failure_probability,
+        failure_rates=failure_rates,
+        mission_time=mission_time,
+    )
+    return float(
+        sum(w[j - 1] * _intersection(ws, frozenset({j})).area for j in JOINTS if w[j - 1] > 0)
+    )
+
+
+# -- the map ------------------------------------------------------------------
+def cell_name(survives: Iterable[int]) -> str:
+    """The name of the cell whose points survive exactly the failures of ``survives``.
+
+    Examples
+    --------
+    >>> cell_name({3, 1}), cell_name(())
+    ('S{1,3}', 'S{}')
+    """
+    return "S{" + ",".join(str(j) for j in sorted(survives)) + "}"
+
+
+@dataclass(frozen=True, eq=False)
+class ToleranceCell:
+    """The part of W0 whose points survive exactly the failures of joints ``survives``.
+
+    Attributes
+    ----------
+    survives : frozenset of int
+        A subset of the failure set F.
+    area : float
+        Exact (Moebius inversion of the exact areas of the ``I_T``), in the
+        square of the link-length unit; 0.0 for an empty cell.
+    geometry : shapely.Geometry
+        Polygon or MultiPolygon within the chord error of the exact cell
+        (empty for an empty cell, or one thinner than the chord error).
+    pieces : int
+        Connected parts of ``geometry``.
+    exact_area : bool
+        False when one of the regions it comes from took its area from the
+        polygon (a near-degenerate arrangement; then it is within the chord error).
+    """
+
+    survives: Joints
+    area: float
+    geometry: shapely.Geometry
+    pieces: int
+    exact_area: bool = True
+
+    @property
+    def name(self) -> str:
+        """``"S{1,3}"`` for the cell surviving the failures of joints 1 and 3."""
+        return cell_name(self.survives)
+
+
+@dataclass(frozen=True, eq=False)
+class ToleranceMap:
+    """The partition of W0 by the set of joint failures each point survives.
+
+    Build it with :func:`tolerance_map` (or ``ws.tolerance_map()``).
+
+    Attributes
+    ----------
+    failures : tuple of int
+        The failure set F; the cells are keyed by its subsets.
+    cells : mapping of frozenset to ToleranceCell
+        One cell per subset of F, empty ones included.
+    intersection_areas : mapping of frozenset to float
+        Exact ``area(I_T)``, ``I_T = W0 & W_i for i in T``, for every subset ``T`` of F.
+    max_error : float
+        Largest distance of a polygon edge from the exact boundary.
+    """
+
+    failures: tuple[int, ...]
+    cells: Mapping[Joints, ToleranceCell]
+    intersection_areas: Mapping[Joints, float]
+    max_error: float
+
+    def _key(self, survives: Iterable[int]) -> Joints:
+        key = _check_joint_set(survives, "survives")
+        outside = sorted(key - set(self.failures))
+        if outside:
+            raise ValueError(
+                f"survives: joint {outside[0]} is not in the failure set {self.failures}"
+            )
+        return key
+
+    def cell(self, survives: Iterable[int]) -> ToleranceCell:
+        """The cell of the points that survive exactly the failures of ``survives``."""
+        return self.cells[self._key(survives)]
+
+    def area(self, survives: Iterable[int]) -> float:
+        """Exact area of the cell of ``survives`` (a subset of the failure set).
+
+        Examples
+        --------
+        >>> import ftws
+        >>> tm = ftws.compute((1, 2, 1), [(-11, 11), (-100, 100), (-150, 150)]).tolerance_map()
+        >>> tm.area({1, 2, 3}) == tm.cell({1, 2, 3}).area, tm.area({3})
+        (True, 0.0)
+        >>> tm.area({4})
+        Traceback (most recent call last):
+        ...
+        ValueError: survives: unknown joint 4; valid joints are 1, 2, 3
+        """
+        return self.cell(survives).area
+
+    @property
+    def total_area(self) -> float:
+        """Exact area of W0, which the cells partition."""
+        return self.intersection_areas[frozenset()]
+
+    def rows(self) -> list[dict[str, object]]:
+        """The cell table as plain data, largest survival set first.
+
+        Each row has ``survives`` (sorted list of joints), ``name``, ``area``
+        (exact), ``fraction`` (of W0's area; 0 when W0 is empty) and ``pieces``.
+
+        Examples
+        --------
+        >>> import ftws
+        >>> ws = ftws.compute((1, 2, 1), [(-11, 11), (-100, 100), (-150, 150)], failures=(3,))
+        >>> [(row["name"], row["pieces"]) for row in ws.tolerance_map().rows()]
+        [('S{3}', 1), ('S{}', 3)]
+        """
+        total = self.total_area
+        ordered = sorted(self.cells.values(), key=lambda c: (-len(c.survives), sorted(c.survives)))
+        return [
+            {
+                "survives": sorted(c.survives),
+                "name": c.name,
+                "area": c.area,
+                "fraction": c.area / total if total > 0 else 0.0,
+                "pieces": c.pieces,
+            }
+            for c in ordered
+        ]
+
+    def expected_area(
+        self,
+        failure_probability: Sequence[float] | None = None,
+        *,
+        failure_rates: Sequence[float] | None = None,
+        mission_time: float | None = None,
+    ) -> float:
+        """``sum over cells of area * sum_{i in survives} w_i`` (equal to :func:`expected_area`).
+
+        Examples
+        --------
+        >>> import ftws
+        >>> ws = ftws.compute((1, 2, 1), [(-11, 11), (-100, 100), (-150, 150)])
+        >>> tm = ws.tolerance_map()
+        >>> abs(tm.expected_area((0.3, 0.2, 0.1)) - ws.expected_area((0.3, 0.2, 0.1))) < 1e-12
+        True
+        """
+        w = failure_weights(
+            self.failures,
+            failure_probability,
+            failure_rates=failure_rates,
+            mission_time=mission_time,
+        )
+        return float(sum(c.area * sum(w[j - 1] for j in c.survives) for c in self.cells.values()))
+
+
+def _subsets(joints: Sequence[int]) -> list[Joints]:
+    return [frozenset(c) for r in range(len(joints) + 1) for c in itertools.combinations(joints, r)]
+
+
+def _cell_polygons(ws: Workspace) -> dict[Joints, shapely.Geometry]:
+    """Faces of the arrangement of the parts' polygon boundaries, merged by their survival set."""
+    names = [PRE_FAILURE] + [POST_FAILURE[j - 1] for j in ws.robot.failures]
+    rings = [shapely.boundary(ws.geometry(n)) for n in names if not ws.geometry(n).is_empty]
+    if not rings or ws.geometry(PRE_FAILURE).is_empty:
+        return {}
+    noded = shapely.unary_union(rings)
+    faces = shapely.get_parts(shapely.polygonize(shapely.get_parts(noded)))
+    faces = faces[shapely.area(faces) > 0]
+    if len(faces) == 0:
+        return {}
+    reps = shapely.get_coordinates(shapely.point_on_surface(faces))
+    in_w0_mask = ws.contains(PRE_FAILURE, reps)
+    code = (_tolerated(ws, reps) * (1 << np.arange(N_JOINTS))).sum(axis=1)
+    out: dict[Joints, shapely.Geometry] = {}
+    for value in np.unique(code[in_w0_mask]):
+        keep = faces[in_w0_mask & (code == value)]
+        key = frozenset(j for j in JOINTS if int(value) >> (j - 1) & 1)
+        out[key] = shapely.normalize(shapely.unary_union(keep))
+    return out
+
+
+def _count_pieces(geometry: shapely.Geometry) -> int:
+    return 0 if geometry.is_empty else len(shapely.get_parts(geometry))
+
+
+def tolerance_map(ws: Workspace) -> ToleranceMap:
+    """The partition of W0 into cells by the set of joint failures their points survive.
+
+    Cell areas are exact (Moebius inversion of the exact areas of the
+    intersections ``I_T``, see the module docstring), their polygons within
+    the chord error. The cells' areas sum to W0's to rounding. The map is
+    computed once per workspace.
+
+    Parameters
+    ----------
+    ws : Workspace
+
+    Returns
+    -------
+    ToleranceMap
+
+    Examples
+    --------
+    >>> import ftws
+    >>> ws = ftws.compute((1, 2, 1), [(-11, 11), (-100, 100), (-150, 150)], failures=(2, 3))
+    >>> tm = tolerance_map(ws)
+    >>> sorted(sorted(s) for s in tm.cells)
+    [[], [2], [2, 3], [3]]
+    >>> abs(sum(c.area for c in tm.cells.values()) - ws.area("W0")) < 1e-9
+    True
+    """
+    with _cache_lock:
+        hit = _maps.get(ws)
+    if hit is not None:
+        return hit
+    failures = tuple(ws.robot.failures)
+    subsets = _subsets(failures)
+    regions = {t: _intersection(ws, t) for t in subsets}
+    areas = {t: regions[t].area for t in subsets}
+    polygons = _cell_polygons(ws)
+    rounding = AREA_ROUNDING * ws.robot.reach**2 * len(subsets)
+    cells: dict[Joints, ToleranceCell] = {}
+    for s in subsets:
+        above = [t for t in subsets if s <= t]
+        area = sum((-1) ** (len(t) - len(s)) * areas[t] for t in above)
+        geometry = polygons.get(s, shapely.Polygon())
+        if abs(area) <= rounding:
+            area, geometry = 0.0, shapely.Polygon()
+        cells[s] = ToleranceCell(
+            survives=s,
+            area=float(area),
+            geometry=geometry,
+            pieces=_count_pieces(geometry),
+            exact_area=all(regions[t].exact_area for t in above),
+        )
+    result = ToleranceMap(
+        failures=failures,
+        cells=MappingProxyType(cells),
+        intersection_areas=MappingProxyType(areas),
+        max_error=ws.max_error,
+    )
+    with _cache_lock:
+        _maps[ws] = result
+    return result

@@ -77,6 +77,10 @@ Joints = frozenset[int]
 #: sum of up to 8 exact Green areas): the cell is empty.
 AREA_ROUNDING = 1e-12
 
+#: A face's interior point must lie this many chord errors from its edges
+#: (else the point farthest from them is sought).
+_CLEARANCE = 4.0
+
 # The intersections I_T, keyed by the very Region objects of their parts (a
 # Region is only ever equal to itself), so ``ftws.workspace.clear_cache()``,
 # which makes the next compute build new parts, also makes these cold.
@@ -736,6 +740,27 @@ def _subsets(joints: Sequence[int]) -> list[Joints]:
     return [frozenset(c) for r in range(len(joints) + 1) for c in itertools.combinations(joints, r)]
 
 
+def _interior_points(faces: npt.NDArray[np.object_], max_error: float) -> Array:
+    """One point inside each face, farther than the chord error from its edges where it can be.
+
+    A face's edges are within ``max_error`` of the exact boundaries, so a point
+    farther than that from them lies in the face's exact cell. ``point_on_surface``
+    is cheap but can land next to an edge of a thin, curved face (a point
+    7e-5 from W0's chords, outside the exact W0, once emptied a whole cell):
+    there the point farthest from the edges (the centre of the largest
+    inscribed circle) is taken instead.
+    """
+    points = shapely.point_on_surface(faces)
+    clearance = shapely.distance(points, shapely.boundary(faces))
+    close = np.flatnonzero(clearance < _CLEARANCE * max_error)
+    if len(close):
+        circles = shapely.maximum_inscribed_circle(faces[close])
+        centres = shapely.get_point(circles, 0)
+        better = shapely.length(circles) > clearance[close]
+        points[close[better]] = centres[better]
+    return shapely.get_coordinates(points)
+
+
 def _cell_polygons(ws: Workspace) -> dict[Joints, shapely.Geometry]:
     """Faces of the arrangement of the parts' polygon boundaries, merged by their survival set."""
     names = [PRE_FAILURE] + [POST_FAILURE[j - 1] for j in ws.robot.failures]
@@ -747,7 +772,7 @@ def _cell_polygons(ws: Workspace) -> dict[Joints, shapely.Geometry]:
     faces = faces[shapely.area(faces) > 0]
     if len(faces) == 0:
         return {}
-    reps = shapely.get_coordinates(shapely.point_on_surface(faces))
+    reps = _interior_points(faces, ws.max_error)
     in_w0_mask = ws.contains(PRE_FAILURE, reps)
     code = (_tolerated(ws, reps) * (1 << np.arange(N_JOINTS))).sum(axis=1)
     out: dict[Joints, shapely.Geometry] = {}

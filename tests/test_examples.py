@@ -115,3 +115,18 @@ def test_why_not_example_explains_both_points(capsys: pytest.CaptureFixture[str]
     for case in outside["defeats"].values():  # ... after which the point is out of reach
         assert not case["reached"] and case["gap"] > 0
     assert "what if: Joint" in capsys.readouterr().out
+
+
+def test_tolerance_map_example(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = _load("07_tolerance_map").main(tmp_path)
+    assert (tmp_path / "tolerance_map.png").read_bytes().startswith(PNG_SIGNATURE)
+    rows, areas = out["rows"], out["areas"]
+    assert out["robot"]["artificial"] == [[-11.0, 11.0], [-100.0, 100.0], [-150.0, 150.0]]
+    # the cells partition W0 (Fig. 1): their areas add up to it, WF's cell comes first
+    assert sum(r["area"] for r in rows) == pytest.approx(areas["W0"], rel=1e-12)
+    assert rows[0]["survives"] == [1, 2, 3] and rows[0]["area"] == areas["WF"]
+    # some of W0 outside WF still survives two failures: what WF alone hides
+    assert any(len(r["survives"]) == 2 and r["area"] > 0 for r in rows)
+    assert areas["WF"] < out["expected_area"] < areas["W0"]
+    assert out["weights"][0] > out["weights"][1] > out["weights"][2]  # base joint fails most
+    assert "expected surviving area" in capsys.readouterr().out

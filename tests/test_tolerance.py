@@ -34,6 +34,7 @@ from ._helpers import (
     random_robots,
     sampling_tolerance,
 )
+from ._tolerance_helpers import cell_length, perimeter
 
 SETTINGS = dict(
     deadline=None,
@@ -50,27 +51,6 @@ def paper() -> ftws.Workspace:
 def _points(ws: ftws.Workspace, n: int, seed: int) -> np.ndarray:
     rng = np.random.default_rng(seed)
     return rng.uniform(-1.05 * ws.reach, 1.05 * ws.reach, size=(n, 2))
-
-
-def _perimeter(geometry: shapely.Geometry) -> float:
-    return float(shapely.length(shapely.boundary(geometry))) if not geometry.is_empty else 0.0
-
-
-def _region_length(region: ftws.Region) -> float:
-    """Length of a region's exact boundary (its true pieces, drawn as polylines)."""
-    lines = [bp.polyline(region.max_error) for bp in region.boundary]
-    return float(sum(np.hypot(*np.diff(ln, axis=0).T).sum() for ln in lines))
-
-
-def _cell_length(ws: ftws.Workspace, survives: frozenset[int]) -> float:
-    """A bound on the length of a cell's exact boundary, even where its polygon is lost.
-
-    cell(S) = I_S minus the union of I_{S+j}, j in F - S, so its boundary lies on
-    theirs; a cell thinner than the chord error has no polygon to measure.
-    """
-    rest = [j for j in ws.robot.failures if j not in survives]
-    parts = [survives] + [survives | {j} for j in rest]
-    return sum(_region_length(ftws.intersection_region(ws, t)) for t in parts)
 
 
 # -- tolerated ------------------------------------------------------------------
@@ -285,7 +265,8 @@ def _check_partition(ws: ftws.Workspace) -> None:
     )
     assert abs(total - ws.area("W0")) <= slack
     assert tm.total_area == ws.area("W0")
-    assert tm.area(failures) == ws.area("WF")
+    if failures:  # (for F empty the one cell is W0 itself, not WF rebuilt from W0's pieces)
+        assert tm.area(failures) == ws.area("WF")
     cells = [c for c in tm.cells.values() if not c.geometry.is_empty]
     for a, b in itertools.combinations(cells, 2):
         # faces of one arrangement share edges only: overlaps are rounding
@@ -293,14 +274,14 @@ def _check_partition(ws: ftws.Workspace) -> None:
         assert overlap <= 1e-9 * scale2, (a.name, b.name, overlap)
     for c in tm.cells.values():
         # each polygon is within the chord error of its exact cell
-        tol = _cell_length(ws, c.survives) * ws.max_error + 1e-9 * scale2
+        tol = cell_length(ws, c.survives) * ws.max_error + 1e-9 * scale2
         assert abs(c.geometry.area - c.area) <= tol, (c.name, c.geometry.area, c.area)
         assert c.pieces == (len(shapely.get_parts(c.geometry)) if not c.geometry.is_empty else 0)
         assert c.area >= 0.0
     union = shapely.union_all([c.geometry for c in cells]) if cells else shapely.Polygon()
     w0 = ws.geometry("W0")
     # both the union and W0's polygon lie within the chord error of W0's exact boundary
-    tol = 2 * _perimeter(w0) * ws.max_error + 1e-9 * scale2
+    tol = 2 * perimeter(w0) * ws.max_error + 1e-9 * scale2
     assert shapely.symmetric_difference(union, w0).area <= tol
 
 
@@ -388,7 +369,7 @@ def test_expected_area_with_all_probability_on_one_joint(joint: int) -> None:
         # polygon is within max_error of its exact boundary along its perimeter
         w0, wi = ws.geometry("W0"), ws.geometry(f"W{joint}")
         poly = shapely.intersection(w0, wi).area
-        tol = (_perimeter(w0) + _perimeter(wi)) * ws.max_error
+        tol = (perimeter(w0) + perimeter(wi)) * ws.max_error
         for p_joint in (1.0, 0.25):
             p = [0.0, 0.0, 0.0]
             p[joint - 1] = p_joint
@@ -452,7 +433,7 @@ def map_crosscheck(robot: Robot, n: int = REF_GRID, samples: int = REF_SAMPLES) 
         code = sum(1 << i for i in s)
         # grid counting: within perimeter * (cell + band) + 4 cells, as for regions
         area_ref = float(np.sum(ref_code == code)) * h * h
-        tol = _cell_length(ws, s) * (h + band) + 4 * h * h
+        tol = cell_length(ws, s) * (h + band) + 4 * h * h
         if abs(cell.area - area_ref) > tol:
             problems.append(f"{cell.name}: area {cell.area:.6g} vs ref {area_ref:.6g} ({tol:.3g})")
         near = dist > 2 * ws.max_error + 1e-9

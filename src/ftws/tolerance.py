@@ -612,7 +612,9 @@ class ToleranceCell:
         Connected parts of ``geometry``.
     exact_area : bool
         False when one of the regions it comes from took its area from the
-        polygon (a near-degenerate arrangement; then it is within the chord error).
+        polygon (a near-degenerate arrangement; then it is within the chord
+        error), or when their exact areas contradict each other so that the
+        inversion came out negative (the area is then set to 0).
     """
 
     survives: Joints
@@ -828,6 +830,12 @@ def tolerance_map(ws: Workspace) -> ToleranceMap:
         above = [t for t in subsets if s <= t]
         area = sum((-1) ** (len(t) - len(s)) * areas[t] for t in above)
         geometry = polygons.get(s, shapely.Polygon())
+        exact = all(regions[t].exact_area for t in above)
+        if area < -rounding:
+            # The intersections' areas contradict each other (I_T larger than a
+            # region containing it): an engine error on a near-degenerate
+            # arrangement. A cell cannot be negative; say it is not exact.
+            area, exact = 0.0, False
         if abs(area) <= rounding:
             area, geometry = 0.0, shapely.Polygon()
         cells[s] = ToleranceCell(
@@ -835,7 +843,7 @@ def tolerance_map(ws: Workspace) -> ToleranceMap:
             area=float(area),
             geometry=geometry,
             pieces=_count_pieces(geometry),
-            exact_area=all(regions[t].exact_area for t in above),
+            exact_area=exact,
         )
     result = ToleranceMap(
         failures=failures,

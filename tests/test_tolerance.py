@@ -4,6 +4,7 @@ What each test compares against:
 * `tolerated` / `tolerated_sets` against the four `contains` masks, point by point;
 * cell areas against closed forms on a robot whose regions are all annuli about the base;
 * the cells against W0: exact areas sum to W0's, polygons disjoint, union = W0's polygon;
+* the Moebius areas against each cell built directly as a region (its own Green's area);
 * `expected_area` with all probability on joint i against shapely's area of
   W0's polygon intersected with W_i's, and against the cells;
 * the weights against the formula of MATH.md worked by hand;
@@ -22,6 +23,7 @@ from hypothesis import HealthCheck, given, settings
 
 import ftws
 from ftws.reference import reference_contains
+from ftws.regions import build_region, restrict_curve
 from ftws.robot import Robot
 from ftws.tolerance import AREA_ROUNDING, cell_name
 
@@ -278,6 +280,7 @@ def _check_partition(ws: ftws.Workspace) -> None:
         assert abs(c.geometry.area - c.area) <= tol, (c.name, c.geometry.area, c.area)
         assert c.pieces == (len(shapely.get_parts(c.geometry)) if not c.geometry.is_empty else 0)
         assert c.area >= 0.0
+        assert c.geometry.is_valid, c.name
     union = shapely.union_all([c.geometry for c in cells]) if cells else shapely.Polygon()
     w0 = ws.geometry("W0")
     # both the union and W0's polygon lie within the chord error of W0's exact boundary
@@ -298,6 +301,37 @@ def test_cells_partition_w0_paper(artificial: list) -> None:
     _check_partition(ws)
     tm = ws.tolerance_map()
     assert tm.cell({1, 2, 3}).pieces == ws.components("WF")
+
+
+def _cell_as_region(ws: ftws.Workspace, survives: frozenset[int]) -> ftws.Region:
+    """The cell built directly as a region: its own boundary pieces, Green's area on them."""
+    curves = []
+    rest = [j for j in ws.robot.failures if j not in survives]
+    for t in [survives] + [survives | {j} for j in rest]:
+        region = ftws.intersection_region(ws, t)
+        curves += [restrict_curve(bp.curve, bp.piece.ta, bp.piece.tb) for bp in region.boundary]
+
+    def member(pts: np.ndarray) -> np.ndarray:
+        sets = ws.tolerated_sets(pts)
+        return ws.contains("W0", pts) & np.array([s == survives for s in sets], dtype=bool)
+
+    return build_region(cell_name(survives), curves, member, ws.reach, ws.max_error)
+
+
+@pytest.mark.parametrize(
+    "artificial",
+    [PAPER["artificial"], [(-11, 11), (-100, 100), (-90, 90)], [(-30, 40), (-120, 60), (-90, 150)]],
+)
+def test_inversion_matches_each_cell_built_as_a_region(artificial: list) -> None:
+    # An independent exact route to every cell: its own true boundary pieces,
+    # classified by the cell's membership, and Green's area on them.
+    ws = ftws.compute(PAPER["links"], artificial)
+    for s, cell in ws.tolerance_map().cells.items():
+        region = _cell_as_region(ws, s)
+        assert region.exact_area
+        # two exact sums of the same Green integrals, in different order
+        assert cell.area == pytest.approx(region.area, rel=1e-12, abs=1e-12 * ws.reach**2)
+        assert cell.pieces == region.components, cell.name
 
 
 def test_cell_polygons_hold_the_points_of_their_set(paper: ftws.Workspace) -> None:

@@ -781,7 +781,9 @@ def _cell_polygons(ws: Workspace) -> dict[Joints, shapely.Geometry]:
     for value in np.unique(code[in_w0_mask]):
         keep = faces[in_w0_mask & (code == value)]
         key = frozenset(j for j in JOINTS if int(value) >> (j - 1) & 1)
-        out[key] = shapely.normalize(shapely.unary_union(keep))
+        # Faces of one polygonization share their edges exactly (a coverage),
+        # which coverage_union merges several times faster than unary_union.
+        out[key] = shapely.normalize(shapely.coverage_union_all(keep))
     return out
 
 

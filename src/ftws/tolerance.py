@@ -766,9 +766,19 @@ def _interior_points(faces: npt.NDArray[np.object_], max_error: float) -> Array:
 def _cell_polygons(ws: Workspace) -> dict[Joints, shapely.Geometry]:
     """Faces of the arrangement of the parts' polygon boundaries, merged by their survival set."""
     names = [PRE_FAILURE] + [POST_FAILURE[j - 1] for j in ws.robot.failures]
-    rings = [shapely.boundary(ws.geometry(n)) for n in names if not ws.geometry(n).is_empty]
-    if not rings or ws.geometry(PRE_FAILURE).is_empty:
+    if ws.geometry(PRE_FAILURE).is_empty:
         return {}
+    rings: list[shapely.Geometry] = []
+    for name in names:
+        ring = shapely.boundary(ws.geometry(name))
+        # Two regions with one boundary (W2 = W3 when l1 = l3 and A2 = A3) have
+        # polylines sampled apart, which cross hundreds of times: keep one.
+        # (A cell between boundaries that close is thinner than the chords.)
+        if ring.is_empty or any(
+            shapely.hausdorff_distance(ring, kept) <= 2 * ws.max_error for kept in rings
+        ):
+            continue
+        rings.append(ring)
     noded = shapely.unary_union(rings)
     faces = shapely.get_parts(shapely.polygonize(shapely.get_parts(noded)))
     faces = faces[shapely.area(faces) > 0]

@@ -233,7 +233,8 @@ class Workspace:
         }
 
     # -- failure tolerance map (logic in ftws.tolerance and ftws.geojson) ---------
-    # Imported inside the methods: those modules build on this one.
+    # Imported inside the methods: those modules take a Workspace and may import
+    # this one, so importing them here at the top could make a cycle.
     def tolerated(self, xy: npt.ArrayLike) -> npt.NDArray[np.bool_]:
         """Joints of F whose failure each point survives, (N, 2) -> (N, 3) bool.
 

@@ -8,6 +8,7 @@
 
 from .arrangement import Arc, ParamCurve, Piece
 from .boundaries import candidates, candidates_w0, candidates_wi
+from .geojson import save_geojson, workspace_geojson
 from .kinematics import forward_kinematics, ik_2r, jacobian, joint_positions, null_vector
 from .membership import in_w0, in_wi, region_contains
 from .optimizer import OptimizeResult, optimize
@@ -17,6 +18,19 @@ from .selfmotion import NullTrace, SelfMotionManifold, preimage, trace_null_vect
 from .sweeps import SweepParameter, SweepRow, sweep, sweep_figure, sweep_values
 from .taskpaths import PathVerdict, path_after_failure
 from .tasks import Task, TaskReport, check_task
+from .tolerance import (
+    ToleranceCell,
+    ToleranceMap,
+    check_failure_probability,
+    expected_area,
+    failure_weights,
+    intersection_region,
+    probability_from_rates,
+    survival,
+    tolerance_map,
+    tolerated,
+    tolerated_sets,
+)
 from .whatif import WhatIf, what_if
 from .workspace import Verdict, Workspace, compute, compute_robot
 
@@ -40,29 +54,42 @@ __all__ = [
     "SweepParameter",
     "Task",
     "TaskReport",
+    "ToleranceCell",
+    "ToleranceMap",
     "Workspace",
     "candidates",
     "candidates_w0",
     "candidates_wi",
     "check_task",
+    "check_failure_probability",
     "compute",
     "compute_robot",
+    "expected_area",
+    "failure_weights",
     "forward_kinematics",
     "ik_2r",
     "in_w0",
     "in_wi",
+    "intersection_region",
     "jacobian",
     "joint_positions",
     "null_vector",
     "optimize",
     "path_after_failure",
     "preimage",
+    "probability_from_rates",
     "region_contains",
+    "save_geojson",
+    "survival",
     "sweep",
     "sweep_figure",
     "sweep_values",
+    "tolerance_map",
+    "tolerated",
+    "tolerated_sets",
     "trace_null_vector",
     "what_if",
+    "workspace_geojson",
 ]
 
 __version__ = "0.1.0"

@@ -446,3 +446,44 @@ def test_example_runs_quickly(capsys: pytest.CaptureFixture[str]) -> None:
     out = capsys.readouterr().out
     assert "A1 = ±" in out and "WF: area" in out and "evaluations in" in out
     assert summary["links"] == [1.0, 1.0, 1.0] and summary["components"] == 1
+
+
+# -- warm starts (optimize(initial=...), issue 13) --------------------------------------
+def test_initial_designs_are_evaluated_first_and_kept() -> None:
+    near = [(-18.2, 18.2), (-111.4, 111.4), (-111.4, 111.4)]  # near the L = [1, 1, 1] optimum
+    cold = optimize(EQUAL, **QUICK)
+    warm = optimize(EQUAL, initial=[[(-5, 5), (0, 0), (0, 0)], near], **QUICK)
+    start_area = _wf(EQUAL, near)[0]
+    # The quick search alone stays far below the optimum; started from `near`, the
+    # result is at least as good as `near` (it is in the initial population).
+    assert cold.area < start_area <= warm.area
+    # The starting designs are the first evaluations, in order.
+    assert warm.history[1] == start_area
+    assert (warm.area, warm.components) == _wf(EQUAL, warm.artificial)
+
+
+def test_initial_designs_are_mapped_into_the_search_space() -> None:
+    # Symmetric search: (-10, 30) keeps its half-width 20; a fixed joint keeps its limits.
+    r = optimize(
+        EQUAL,
+        fixed={2: (-30, 60)},
+        initial=[[(-10, 30), (0, 0), (-90, 90)]],
+        maxiter=0,
+        popsize=1,
+        polish_evals=0,
+    )
+    assert r.history[0] == _wf(EQUAL, [(-20, 20), (-30, 60), (-90, 90)])[0]
+
+
+@pytest.mark.parametrize(
+    ("initial", "match"),
+    [
+        ("wide", r"initial must be a sequence of designs \(3 pairs each\), got 'wide'"),
+        ([[(0, 1)]], r"initial\[0\] must be 3 pairs \(lo, hi\), got \[\(0, 1\)\]"),
+        ([[(0, 1), (0, 1), (5, -5)]], r"initial\[0\]\[2\] \(joint 3\): lo must be <= hi"),
+        ([[(0, 1), (0, 1), 5]], r"initial\[0\]\[2\] \(joint 3\) must be a pair \(lo, hi\)"),
+    ],
+)
+def test_bad_initial_designs_raise_value_error(initial: object, match: str) -> None:
+    with pytest.raises(ValueError, match=match):
+        optimize(EQUAL, initial=initial)

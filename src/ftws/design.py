@@ -660,6 +660,25 @@ def _polish(
     return x
 
 
+def _initial_designs(initial: object) -> list[tuple[Pair, Pair, Pair]]:
+    """Check ``optimize(initial=...)``: a sequence of designs of 3 pairs (degrees) each."""
+    if initial is None:
+        return []
+    if isinstance(initial, (str, bytes)) or not isinstance(initial, Sequence | np.ndarray):
+        raise ValueError(f"initial must be a sequence of designs (3 pairs each), got {initial!r}")
+    out = []
+    for d, design in enumerate(initial):
+        if (
+            isinstance(design, (str, bytes))
+            or not isinstance(design, Sequence | np.ndarray)
+            or len(design) != N_JOINTS
+        ):
+            raise ValueError(f"initial[{d}] must be {N_JOINTS} pairs (lo, hi), got {design!r}")
+        pairs = [_pair(p, f"initial[{d}][{k}] (joint {k + 1})") for k, p in enumerate(design)]
+        out.append((pairs[0], pairs[1], pairs[2]))
+    return out
+
+
 def _de_seed_kwargs(seed: int) -> dict[str, object]:
     """Seed differential evolution with a Generator under the keyword this scipy knows."""
     from scipy.optimize import differential_evolution
@@ -686,6 +705,7 @@ def optimize(
     polish_evals: int = DEFAULT_POLISH_EVALS,
     bounds: Mapping[int | str, Sequence[float]] | None = None,
     progress: Progress | None = None,
+    initial: Sequence[Sequence[Sequence[float]]] | None = None,
 ) -> OptimizeResult:
     """Find artificial joint limits (and optionally link lengths) that maximise WF's area.
 
@@ -742,6 +762,14 @@ def optimize(
         with fraction 1.0 at the end (the polish may stop before its budget).
         Returning ``False`` stops the search (the result then has
         ``stopped=True``).
+    initial : sequence of designs, optional
+        Starting designs (warm starts, for instance the optima of similar
+        robots), each 3 artificial-limit pairs ``(lo, hi)`` in degrees. Each
+        is mapped into the search space (clipped to its bounds; a symmetric
+        search keeps a pair's half-width, a fixed joint its pinned limits)
+        and evaluated first, in order; the best acceptable one joins
+        differential evolution's initial population (scipy's ``x0``), so the
+        result is at least as good as every starting design.
 
     Returns
     -------
@@ -755,7 +783,7 @@ def optimize(
         or bounds outside the physical limits, ``symmetric`` with a physical
         range not containing 0, ``total_length <= 0``, ``total_length``
         without ``optimize_links``, malformed bounds, or ``maxiter``,
-        ``popsize``, ``polish_evals`` out of range.
+        ``popsize``, ``polish_evals`` out of range, or a malformed ``initial``.
 
     Examples
     --------
@@ -781,6 +809,7 @@ def optimize(
     if progress is not None and not callable(progress):
         raise ValueError(f"progress must be callable(fraction, best_area), got {progress!r}")
     phys, fails = _normalise_physical(links, physical, failures)
+    starts = _initial_designs(initial)
     link_tuple = tuple(float(v) for v in links)
     space = _build_space(
         link_tuple,  # type: ignore[arg-type]
@@ -823,7 +852,7 @@ def optimize(
         fails,
         bool(connected),
         progress,
-        pre_budget + de_budget + (polish_evals if n else 1),
+        len(starts) + pre_budget + de_budget + (polish_evals if n else 1),
     )
 
     try:
@@ -833,6 +862,8 @@ def optimize(
             from scipy.optimize import differential_evolution
 
             x0 = None
+            for art in starts:
+                evaluator.evaluate(*space.design(space.params(link_tuple, art)))
             if pre_space is not None and len(pre_space.bounds()) > 0:
                 evaluator.space = pre_space
                 pre = differential_evolution(
@@ -850,6 +881,8 @@ def optimize(
                 evaluator.space = space
                 if evaluator.best is not None:
                     x0 = space.params(evaluator.best[1], evaluator.best[2])
+            if starts and x0 is None and evaluator.best is not None:
+                x0 = space.params(evaluator.best[1], evaluator.best[2])
             de = differential_evolution(
                 evaluator.objective,
                 box,

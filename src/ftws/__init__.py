@@ -6,6 +6,7 @@
 ['W0', 'W1', 'W2', 'W3', 'WF']
 """
 
+from .atlas import Atlas, AtlasCell, atlas, atlas_figure
 from .boundaries import Arc, ParamCurve, Piece, candidates, candidates_w0, candidates_wi
 from .design import OptimizeResult, SweepRow, optimize, sweep, sweep_figure, sweep_values
 from .inspector import WhatIf, what_if
@@ -18,6 +19,8 @@ from .workspace import Verdict, Workspace, compute, compute_robot
 
 __all__ = [
     "Arc",
+    "Atlas",
+    "AtlasCell",
     "BoundaryPiece",
     "OptimizeResult",
     "SweepRow",
@@ -32,6 +35,8 @@ __all__ = [
     "Robot",
     "SelfMotionManifold",
     "Workspace",
+    "atlas",
+    "atlas_figure",
     "candidates",
     "candidates_w0",
     "candidates_wi",

@@ -73,7 +73,9 @@ __all__ = [
 #: Objectives an atlas can maximise (the area of this region).
 OBJECTIVES = ("WF",)
 
-# Heat map: colour of failed and unfinished cells, and of the optimum's star.
+# Heat map: colour of failed and unfinished cells, and of the optimum's star;
+# atlases up to this many values per axis get each cell's area printed in it.
+_MAX_LABELLED = 12
 _GREY = "#d0d0d0"
 _BEST_COLOR = "#E69F00"
 
@@ -727,8 +729,32 @@ def atlas_figure(atlas: Atlas, *, title: str | None = None, ax: Axes | None = No
     ax.set_ylabel("l3 / l1")
     ax.set_xlim(x_edges[0], x_edges[-1])
     ax.set_ylim(y_edges[0], y_edges[-1])
+    n2, n3 = atlas.shape
+    if n2 <= _MAX_LABELLED and n3 <= _MAX_LABELLED:
+        # Small atlases: print each cell's area in its square, readable on any colour.
+        for c in atlas.cells:
+            if c.failed or c is best:  # the star and the legend give the best one's area
+                continue
+            light = mesh.norm(c.area) > 0.6  # viridis is light at the top
+            ax.text(
+                c.l2_ratio,
+                c.l3_ratio,
+                f"{c.area:.3g}",
+                ha="center",
+                va="center",
+                fontsize="x-small",
+                color="black" if light else "white",
+            )
     if handles:
-        ax.legend(handles=handles, loc="upper right", fontsize="small", framealpha=0.85)
+        # Below the axes, so that it hides no cell.
+        ax.legend(
+            handles=handles,
+            loc="upper center",
+            bbox_to_anchor=(0.5, -0.12),
+            ncol=len(handles),
+            fontsize="small",
+            frameon=False,
+        )
     if title is None:
         fails = ", ".join(str(k) for k in atlas.failures)
         title = (

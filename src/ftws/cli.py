@@ -1,9 +1,10 @@
-"""The ``ftws`` command line: ``ftws compute``, ``ftws optimize`` and ``ftws sweep``.
+"""The ``ftws`` command line: ``ftws compute``, ``optimize``, ``sweep`` and ``atlas``.
 
 ``compute`` prints areas and writes figures; ``optimize`` searches the
 artificial limits (and optionally link lengths) with the largest WF, with a
 progress bar on stderr when stderr is a terminal; ``sweep`` tabulates every
-region while one parameter runs over a range, and can plot WF against it.
+region while one parameter runs over a range, and can plot WF against it;
+``atlas`` (in :mod:`ftws.atlas_cli`) maps the best WF over link proportions.
 
 Angles on the command line are in degrees, as in :func:`ftws.compute`.
 Subcommands are registered in :data:`_COMMANDS` (name -> help, argument
@@ -25,6 +26,7 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TextIO
 
+from .atlas_cli import add_atlas_arguments, run_atlas
 from .design import (
     DEFAULT_MAXITER,
     DEFAULT_POLISH_EVALS,
@@ -504,6 +506,12 @@ _COMMANDS: dict[
         "tabulate every region's area and WF's pieces while one parameter varies",
         _add_sweep_arguments,
         _run_sweep,
+    ),
+    "atlas": (
+        "map the best WF over link proportions at a fixed total length, one optimisation "
+        "per cell (resumable, parallel)",
+        add_atlas_arguments,
+        run_atlas,
     ),
 }
 

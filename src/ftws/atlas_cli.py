@@ -81,7 +81,7 @@ class AtlasProgressBar:
     >>> bar(0, 4, None)
     >>> bar(1, 4, 2.5)
     >>> buffer.getvalue().split("\r")[-1]
-    '[##        ]   1/4 cells  best WF 2.5  left 30s'
+    '[##        ] 1/4 cells  best WF 2.5  left 30s'
     >>> bar.close()
     """
 

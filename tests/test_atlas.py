@@ -8,6 +8,8 @@ import io
 import json
 import math
 import socket
+import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -436,3 +438,14 @@ def test_bad_input(kwargs: dict, error: type, match: str) -> None:
     args.update(kwargs)
     with pytest.raises(error, match=match):
         atlas(**args)
+
+
+def test_import_loads_neither_dask_nor_matplotlib() -> None:
+    # distributed is an optional extra, imported only when a scheduler is given;
+    # matplotlib only for the figure.
+    code = (
+        "import sys, ftws, ftws.atlas_cli; "
+        "print('distributed' in sys.modules, 'dask' in sys.modules, 'matplotlib' in sys.modules)"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.split() == ["False", "False", "False"]

@@ -449,3 +449,17 @@ def test_import_loads_neither_dask_nor_matplotlib() -> None:
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.split() == ["False", "False", "False"]
+
+
+def test_without_warm_starts_cells_are_independent(sequential: Atlas) -> None:
+    with CountingExecutor() as pool:
+        cold = atlas(TOTAL, GRID, GRID, executor=pool, warm_start=False, **QUICK)
+    assert not cold.warm_start and cold.params()["warm_start"] is False
+    # The cells are submitted in wavefront order but none waits for another ...
+    assert all(c.started_from == () for c in cold.cells)
+    # ... and each is exactly optimize() with its links and seed.
+    for c in cold.cells:
+        r = ftws.optimize(c.links, seed=c.seed, **QUICK)
+        assert (r.area, r.artificial) == (c.area, c.artificial)
+    # Seeds depend on (seed, i, j) only: the same as with warm starts.
+    assert [c.seed for c in cold.cells] == [c.seed for c in sequential.cells]

@@ -17,7 +17,10 @@ with the seed ``SeedSequence([seed, i, j])``, and is started only when both
 neighbours are finished: whatever the number of workers, or the order in
 which cells finish, every cell gets the same inputs, so the same arguments
 give the same atlas. Cells of one anti-diagonal ``i + j = k`` depend only on
-earlier ones and run in parallel.
+earlier ones and run in parallel; the longest chain of dependent cells is
+``n2 + n3 - 1`` long, so about ``n2 * n3 / (n2 + n3 - 1)`` cells run at once
+on average. With ``warm_start=False`` the cells are independent (any number
+of workers keeps busy) and still deterministic.
 
 Angles are in degrees, as in :func:`ftws.optimize`. matplotlib is imported
 inside :func:`atlas_figure` only.
@@ -50,6 +53,7 @@ from .atlas_run import (
     check_atlas_header,
     read_atlas_lines,
     run_cells,
+    warm_start_neighbours,
 )
 from .design import DEFAULT_MAXITER, DEFAULT_POLISH_EVALS, DEFAULT_POPSIZE, optimize
 from .robot import N_JOINTS
@@ -104,6 +108,8 @@ class Atlas:
         The region whose area is maximised (``"WF"``).
     seed, maxiter, popsize, polish_evals : int
         The search settings (``seed`` of the whole atlas).
+    warm_start : bool
+        Whether each cell started from its neighbours' optima.
     cells : tuple of AtlasCell
         The finished cells, sorted by index; fewer than ``n2 * n3`` when the
         run was stopped or is still being resumed (see :attr:`complete`).
@@ -121,6 +127,7 @@ class Atlas:
     maxiter: int
     popsize: int
     polish_evals: int
+    warm_start: bool = True
     cells: tuple[AtlasCell, ...] = field(default=())
 
     # -- the grid --
@@ -264,6 +271,7 @@ class Atlas:
             "maxiter": self.maxiter,
             "popsize": self.popsize,
             "polish_evals": self.polish_evals,
+            "warm_start": self.warm_start,
         }
 
     def to_json(self) -> str:
@@ -413,6 +421,11 @@ def _cell_links(total: float, r2: float, r3: float) -> tuple[float, float, float
     return (scale, scale * r2, scale * r3)
 
 
+def _no_neighbours(index: Index) -> tuple[Index, ...]:
+    """No warm starts: every cell is independent."""
+    return ()
+
+
 def _cell_seed(seed: int, index: Index) -> int:
     """A seed for cell ``index``, independent of the other cells' and of the worker."""
     return int(np.random.SeedSequence([seed, index[0], index[1]]).generate_state(1)[0])
@@ -438,6 +451,7 @@ def _atlas_from_header(header: Mapping[str, Any], cells: Sequence[AtlasCell]) ->
             maxiter=int(header.get("maxiter", DEFAULT_MAXITER)),
             popsize=int(header.get("popsize", DEFAULT_POPSIZE)),
             polish_evals=int(header.get("polish_evals", DEFAULT_POLISH_EVALS)),
+            warm_start=bool(header.get("warm_start", True)),
         )
     except (KeyError, TypeError, IndexError) as exc:
         raise ValueError(f"malformed atlas header {dict(header)!r}: {exc!r}") from None
@@ -469,6 +483,7 @@ def atlas(
     maxiter: int = DEFAULT_MAXITER,
     popsize: int = DEFAULT_POPSIZE,
     polish_evals: int = DEFAULT_POLISH_EVALS,
+    warm_start: bool = True,
     connect_timeout: float = DEFAULT_CONNECT_TIMEOUT,
 ) -> Atlas:
     """Optimise the artificial limits over a grid of link proportions at a fixed total length.
@@ -517,6 +532,11 @@ def atlas(
     maxiter, popsize, polish_evals : int
         The search settings of every cell (:func:`ftws.optimize`); small
         values give a quick, coarse atlas.
+    warm_start : bool
+        Start each cell from its neighbours' optima (so a cell waits for
+        them: on an ``n x n`` grid about ``n / 2`` cells can run at once on
+        average). ``False`` makes the cells independent, for clusters with
+        more workers than that; the atlas is deterministic either way.
     connect_timeout : float
         Seconds to wait for a Dask scheduler given by address.
 
@@ -597,6 +617,7 @@ def atlas(
         maxiter=int(maxiter),
         popsize=int(popsize),
         polish_evals=int(polish_evals),
+        warm_start=bool(warm_start),
     )
     l2s, l3s = spec.l2_values, spec.l3_values
 
@@ -630,7 +651,8 @@ def atlas(
     try:
         runner = CellRunner(executor, None if workers is None else int(workers), timeout)
         try:
-            run_cells(spec.shape, done, runner, make_task, record, progress)
+            neighbours = warm_start_neighbours if spec.warm_start else _no_neighbours
+            run_cells(spec.shape, done, runner, make_task, record, progress, neighbours)
         finally:
             runner.close()
     finally:

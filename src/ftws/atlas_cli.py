@@ -202,6 +202,12 @@ def add_atlas_arguments(parser: argparse.ArgumentParser) -> None:
         action="store_true",
         help="accept a WF in several pieces (default: WF must be one piece)",
     )
+    parser.add_argument(
+        "--no-warm-start",
+        action="store_true",
+        help="independent cells (default: each cell starts from its neighbours' optima, so "
+        "about n/2 cells run at once; use this on a cluster with more workers)",
+    )
     parser.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
     parser.add_argument(
         "--maxiter",
@@ -295,6 +301,7 @@ def run_atlas(args: argparse.Namespace) -> int:
             maxiter=args.maxiter,
             popsize=args.popsize,
             polish_evals=args.polish_evals,
+            warm_start=not args.no_warm_start,
             connect_timeout=args.connect_timeout,
         )
     except KeyboardInterrupt:

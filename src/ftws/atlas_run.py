@@ -526,7 +526,13 @@ def _dask_client(executor: object, connect_timeout: float) -> Any:
 
 # -- the scheduler ----------------------------------------------------------------------
 def warm_start_neighbours(index: Index) -> tuple[Index, ...]:
-    """The cells whose optima warm-start ``index``, in order: (i - 1, j), (i, j - 1)."""
+    """The cells whose optima warm-start ``index``, in order: (i - 1, j), (i, j - 1).
+
+    Examples
+    --------
+    >>> warm_start_neighbours((2, 1)), warm_start_neighbours((0, 0))
+    (((1, 1), (2, 0)), ())
+    """
     i, j = index
     return tuple(c for c in ((i - 1, j), (i, j - 1)) if c[0] >= 0 and c[1] >= 0)
 
@@ -560,6 +566,7 @@ def run_cells(
     make_task: Callable[[Index, tuple[AtlasCell, ...], int], CellTask],
     record: Callable[[AtlasCell], None],
     progress: Progress | None = None,
+    neighbours: Callable[[Index], tuple[Index, ...]] = warm_start_neighbours,
 ) -> bool:
     """Run every cell of the grid not in ``done``, each once its warm-start neighbours are done.
 
@@ -580,6 +587,9 @@ def run_cells(
     progress : callable(done, total, best_area), optional
         Called at the start and after every finished cell; returning False
         stops the run (the running cells are finished first).
+    neighbours : callable(index) -> indices
+        The cells a cell waits for and starts from (:func:`warm_start_neighbours`;
+        ``lambda index: ()`` for independent cells).
 
     Returns
     -------
@@ -612,9 +622,7 @@ def run_cells(
     def submit(index: Index) -> None:
         submissions[index] = submissions.get(index, 0) + 1
         starts = tuple(
-            done[nb]
-            for nb in warm_start_neighbours(index)
-            if nb in done and done[nb].artificial is not None
+            done[nb] for nb in neighbours(index) if nb in done and done[nb].artificial is not None
         )
         task = make_task(index, starts, submissions[index])
         in_flight[runner.submit(task)] = task
@@ -648,7 +656,7 @@ def run_cells(
             else:
                 while len(in_flight) < runner.capacity:
                     ready = next(
-                        (c for c in waiting if all(nb in done for nb in warm_start_neighbours(c))),
+                        (c for c in waiting if all(nb in done for nb in neighbours(c))),
                         None,
                     )
                     if ready is None:

@@ -442,27 +442,37 @@ class CellRunner:
         self.own_pool = False
         self.client: Any = None
         self.close_client = isinstance(executor, str)
+        self.workers = workers
         if executor is None:
             self.own_pool = True
-            self.capacity = workers or os.cpu_count() or 1
             self.executor: cf.Executor = self._new_pool()
         elif isinstance(executor, cf.Executor):
             self.executor = executor
-            self.capacity = workers or os.cpu_count() or 1
         elif isinstance(executor, str) or _is_dask_client(executor):
             self.client = _dask_client(executor, connect_timeout)
             try:
                 self.executor = self.client.get_executor(pure=False)
-                threads = sum(self.client.nthreads().values())
             except BaseException:
                 self.close()
                 raise
-            self.capacity = workers or max(threads, 1)
         else:
             raise TypeError(
                 "executor must be None (a local process pool), a concurrent.futures.Executor, "
                 f"a Dask scheduler address or a distributed.Client; got {executor!r}"
             )
+
+    @property
+    def capacity(self) -> int:
+        """How many cells to keep running.
+
+        ``workers`` when given; else the CPU count, or the Dask cluster's
+        threads at this moment (workers may join or leave during a run).
+        """
+        if self.workers is not None:
+            return self.workers
+        if self.client is not None:
+            return max(sum(self.client.nthreads().values()), 1)
+        return os.cpu_count() or 1
 
     def _new_pool(self) -> cf.Executor:
         import multiprocessing

@@ -463,3 +463,46 @@ def test_without_warm_starts_cells_are_independent(sequential: Atlas) -> None:
         assert (r.area, r.artificial) == (c.area, c.artificial)
     # Seeds depend on (seed, i, j) only: the same as with warm starts.
     assert [c.seed for c in cold.cells] == [c.seed for c in sequential.cells]
+
+
+def test_a_broken_executor_of_the_caller_s_is_an_error(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    # ftws renews its own pool after a worker death, not one it was given: that
+    # is an error saying how to go on (the finished cells are in the file).
+    import multiprocessing
+
+    monkeypatch.setenv(FAULT_ENV, "exit@0,0")
+    out = tmp_path / "atlas.jsonl"
+    ctx = multiprocessing.get_context("spawn")
+    with (
+        cf.ProcessPoolExecutor(1, mp_context=ctx) as pool,
+        pytest.raises(RuntimeError, match=r"the executor broke \(a worker died\) and is not ours"),
+    ):
+        atlas(TOTAL, GRID, GRID, executor=pool, out=out, **QUICK)
+    assert len(out.read_text().splitlines()) == 1  # the header, no cell
+
+
+def test_a_scheduler_needs_distributed(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setitem(sys.modules, "distributed", None)  # as if not installed
+    with pytest.raises(ImportError, match=r"needs the optional dependency distributed: pip"):
+        atlas(TOTAL, GRID, GRID, executor="tcp://127.0.0.1:8786", **QUICK)
+
+
+def test_reading_files_and_failed_cells(sequential: Atlas, tmp_path: Path) -> None:
+    empty = tmp_path / "empty.jsonl"
+    empty.write_text("")
+    with pytest.raises(ValueError, match=r"empty.jsonl' is empty, not an ftws atlas file"):
+        Atlas.from_jsonl(empty)
+    # A file still being written: the cells so far, the half line left out.
+    partial = tmp_path / "partial.jsonl"
+    lines = _cell_lines(sequential)
+    partial.write_bytes(b"".join(lines[:3]) + lines[3][:10])
+    with pytest.warns(RuntimeWarning, match=r"truncated last line 4"):
+        read = Atlas.from_jsonl(partial)
+    assert [c.index for c in read.cells] == [(0, 0), (0, 1)] and not read.complete
+    failed = AtlasCell.from_dict(
+        {**sequential.cells[0].to_dict(), "artificial": None, "error": "x"}
+    )
+    with pytest.raises(ValueError, match=r"cell \(0, 0\) failed and has no design: x"):
+        sequential.workspace(failed)

@@ -482,12 +482,18 @@ class CellRunner:
         return cf.ProcessPoolExecutor(max_workers=self.capacity, mp_context=ctx)
 
     def submit(self, task: CellTask) -> cf.Future[AtlasCell]:
-        """Start :func:`run_cell` on ``task`` (renewing a local pool found broken)."""
+        """Start :func:`run_cell` on ``task``.
+
+        A pool found broken gives a future failed with its error, so that the
+        scheduler handles it as it does a worker death during a cell (once for
+        every cell of that pool; renewing here would cancel new cells then).
+        """
         try:
             return self.executor.submit(run_cell, task)
-        except cf.BrokenExecutor:
-            self.renew()
-            return self.executor.submit(run_cell, task)
+        except cf.BrokenExecutor as exc:
+            future: cf.Future[AtlasCell] = cf.Future()
+            future.set_exception(exc)
+            return future
 
     def renew(self) -> None:
         """Replace a broken local pool; a broken executor of the caller's is an error."""

@@ -506,3 +506,22 @@ def test_reading_files_and_failed_cells(sequential: Atlas, tmp_path: Path) -> No
     )
     with pytest.raises(ValueError, match=r"cell \(0, 0\) failed and has no design: x"):
         sequential.workspace(failed)
+
+
+def test_a_cluster_without_workers_is_told(sequential: Atlas) -> None:
+    from distributed import Client, LocalCluster
+
+    with (
+        LocalCluster(n_workers=0, processes=False, dashboard_address=None) as cluster,
+        Client(cluster, set_as_default=False) as client,
+    ):
+        joined: list[bool] = []
+
+        def join_at_start(done: int, total: int, best: float | None) -> None:
+            if not joined:  # a worker joins once the atlas has started waiting
+                joined.append(True)
+                cluster.scale(1)
+
+        with pytest.warns(RuntimeWarning, match=r"has no workers yet: the cells wait"):
+            late = atlas(TOTAL, GRID, GRID, executor=client, progress=join_at_start, **QUICK)
+    assert _same_cells(late, sequential)

@@ -452,6 +452,13 @@ class CellRunner:
             self.client = _dask_client(executor, connect_timeout)
             try:
                 self.executor = self.client.get_executor(pure=False)
+                if not self.client.nthreads():
+                    warnings.warn(
+                        f"the Dask cluster of {self.client.scheduler.address} has no workers "
+                        "yet: the cells wait until one joins (dask worker ADDRESS)",
+                        RuntimeWarning,
+                        stacklevel=3,
+                    )
             except BaseException:
                 self.close()
                 raise

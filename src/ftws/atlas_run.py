@@ -712,4 +712,6 @@ def run_cells(
                 # Only a cell that was running alone is known to have killed its
                 # worker; the others are rerun one at a time to find out.
                 failed_attempt(task, message, blamed=len(died) == 1, died=True)
+    # The first waiting cell in wavefront order always has its neighbours done.
+    assert stopped or not (waiting or isolate), "cells left unscheduled"
     return not stopped

@@ -487,3 +487,13 @@ def test_initial_designs_are_mapped_into_the_search_space() -> None:
 def test_bad_initial_designs_raise_value_error(initial: object, match: str) -> None:
     with pytest.raises(ValueError, match=match):
         optimize(EQUAL, initial=initial)
+
+
+def test_a_flat_start_does_not_end_the_search() -> None:
+    # On l = (1.36, 1.36, 0.27) the first generations of seed 0 find no acceptable
+    # design (every score 0): differential evolution used to take that for
+    # convergence and stop after 42 evaluations (issue 13, an atlas cell of area 0
+    # where the full search finds 0.40). Now every generation runs.
+    links = (3 / 2.2, 3 / 2.2, 0.6 / 2.2)
+    r = optimize(links, seed=0, maxiter=8, popsize=4, polish_evals=20)
+    assert r.evaluations >= (8 + 1) * 4 * 3  # the whole population, every generation

@@ -67,6 +67,13 @@ _POLISH_FATOL = 1e-10
 # to _LINK_DECIMALS), so results print cleanly and repeat points are cached.
 _DEG_DECIMALS = 6
 _LINK_DECIMALS = 9
+# differential_evolution stops when std(energies) <= atol + tol * |mean|: with
+# tol = 0 that is still true when every member scores the same, as when every
+# design so far is unacceptable (score 0), which ended some searches after a
+# third of their generations with area 0 (issue 13: cell l = (1.36, 1.36, 0.27)
+# of the atlas gave 0 where the full search finds 0.40). A negative atol runs
+# every generation.
+_DE_ATOL = -1.0
 # Distinct engine errors and warnings kept in a result.
 _MAX_MESSAGES = 20
 # Largest number of values sweep_values() generates.
@@ -872,6 +879,7 @@ def optimize(
                     maxiter=pre_iter,
                     popsize=int(popsize),
                     tol=0.0,
+                    atol=_DE_ATOL,
                     polish=False,
                     init="latinhypercube",
                     **_de_seed_kwargs(int(seed)),  # type: ignore[arg-type]
@@ -889,6 +897,7 @@ def optimize(
                 maxiter=int(maxiter),
                 popsize=int(popsize),
                 tol=0.0,
+                atol=_DE_ATOL,
                 polish=False,
                 init="latinhypercube",
                 x0=x0,

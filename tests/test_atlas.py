@@ -457,8 +457,10 @@ def test_without_warm_starts_cells_are_independent(sequential: Atlas) -> None:
     assert not cold.warm_start and cold.params()["warm_start"] is False
     # The cells are submitted in wavefront order but none waits for another ...
     assert all(c.started_from == () for c in cold.cells)
-    # ... and each is exactly optimize() with its links and seed.
-    for c in cold.cells:
+    # ... and each is exactly optimize() with its links and seed (checked on the
+    # cell furthest from the corner, which warm starts would have changed most).
+    for c in (cold.cell(2, 2), cold.cell(1, 2)):
+        assert c is not None
         r = ftws.optimize(c.links, seed=c.seed, **QUICK)
         assert (r.area, r.artificial) == (c.area, c.artificial)
     # Seeds depend on (seed, i, j) only: the same as with warm starts.

@@ -7,6 +7,7 @@
 """
 
 from .arrangement import Arc, ParamCurve, Piece
+from .atlas import Atlas, AtlasCell, atlas, atlas_figure
 from .boundaries import candidates, candidates_w0, candidates_wi
 from .geojson import save_geojson, workspace_geojson
 from .kinematics import forward_kinematics, ik_2r, jacobian, joint_positions, null_vector
@@ -36,6 +37,8 @@ from .workspace import Verdict, Workspace, compute, compute_robot
 
 __all__ = [
     "Arc",
+    "Atlas",
+    "AtlasCell",
     "BoundaryPiece",
     "Design",
     "OptimizeResult",
@@ -57,6 +60,8 @@ __all__ = [
     "ToleranceCell",
     "ToleranceMap",
     "Workspace",
+    "atlas",
+    "atlas_figure",
     "candidates",
     "candidates_w0",
     "candidates_wi",

@@ -2,9 +2,10 @@
 
 :func:`optimize` searches the artificial limits (optionally also the link
 lengths, at a fixed total) that maximise the exact area of the
-failure-tolerant workspace WF, by differential evolution followed by a
-bound-respecting Nelder-Mead polish, and returns an :class:`OptimizeResult`
-holding the best :class:`~ftws.robot.Design`.
+failure-tolerant workspace WF (or another :mod:`ftws.objectives` objective:
+the expected surviving area, a task's margin), by differential evolution
+followed by a bound-respecting Nelder-Mead polish, and returns an
+:class:`OptimizeResult` holding the best :class:`~ftws.robot.Design`.
 
 Angles are in **degrees** here, as in :func:`ftws.compute`: this is a
 user-facing edge, and every evaluation goes through :func:`ftws.compute` so
@@ -15,16 +16,18 @@ reproduces ``r.area`` exactly.
 from __future__ import annotations
 
 import inspect
+import math
 import time
 import warnings
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import numpy.typing as npt
 
 from . import validation
 from .names import JOINTS, N_JOINTS
+from .objectives import Evaluation, Objective, make_objective
 from .robot import Design
 from .search_space import MIN_LINK_FRACTION, SearchSpace, build_search_space, normalise_physical
 from .tolerances import POLISH_FATOL, POLISH_MIN_FRACTION
@@ -78,16 +81,18 @@ class OptimizeResult:
         ``physical`` and ``failures`` read its fields (``physical`` is None
         when no joint has physical limits).
     area : float
-        Exact WF area of this design; ``ftws.compute(**r.design.compute_kwargs())``
-        returns exactly this number.
+        Exact WF area of this design (whatever the objective);
+        ``ftws.compute(**r.design.compute_kwargs())`` returns exactly this number.
     components : int
         Number of pieces of WF.
     success : bool
         Whether an acceptable design was found (with ``connected``, one whose
-        WF is in one piece or empty). If not, the result is the largest-area
-        design evaluated, whatever its pieces.
+        WF is in one piece or empty). If not, the result is the best
+        unacceptable design evaluated (for ``"WF"``, the largest WF,
+        whatever its pieces).
     history : tuple of float
-        Best acceptable WF area after each evaluation (non-decreasing).
+        Best acceptable score after each evaluation (non-decreasing; WF's
+        area for ``objective="WF"``).
     evaluations : int
         Number of distinct designs evaluated.
     seconds : float
@@ -97,6 +102,16 @@ class OptimizeResult:
     engine_messages : tuple of str
         Distinct errors and warnings the engine raised on some designs (an
         error counts the design as unacceptable); empty when there were none.
+    objective : str
+        The objective's name: ``"WF"``, ``"expected"``, or a task objective
+        of :func:`ftws.design_for_task`.
+    score : float
+        The objective's value for this design: ``area`` for ``"WF"``, the
+        expected surviving area for ``"expected"``. NaN only in a record
+        built by hand without it.
+    record : dict of str to float
+        Further numbers the objective kept for this design (for
+        ``"expected"``: ``"expected"``, ``"WF"``, ``"pieces"``).
     """
 
     design: Design
@@ -108,6 +123,9 @@ class OptimizeResult:
     seconds: float
     stopped: bool = False
     engine_messages: tuple[str, ...] = ()
+    objective: str = "WF"
+    score: float = math.nan
+    record: Mapping[str, float] = field(default_factory=dict)
 
     @property
     def links(self) -> tuple[float, float, float]:
@@ -150,6 +168,8 @@ class OptimizeResult:
             "seconds": self.seconds,
             "stopped": self.stopped,
             "engine_messages": list(self.engine_messages),
+            "objective": self.objective,
+            "score": self.score,
         }
 
 
@@ -159,29 +179,28 @@ class _Stop(Exception):
 
 
 class _Evaluator:
-    """Evaluates designs through ftws.compute, caches them, tracks the best and progress."""
+    """Evaluates designs through ftws.compute and the objective, caches them, tracks the best."""
 
     def __init__(
         self,
         space: SearchSpace,
         physical: tuple[Pair | None, Pair | None, Pair | None] | None,
         failures: tuple[int, ...],
-        connected: bool,
+        objective: Objective,
         progress: Progress | None,
         budget: int,
     ) -> None:
         self.space = space
         self.physical = physical
         self.failures = failures
-        self.connected = connected
+        self.goal = objective
         self.progress = progress
         self.budget = max(budget, 1)
-        self.memo: dict[tuple, tuple[float, int, bool]] = {}
+        self.memo: dict[tuple, _Scored] = {}
         self.history: list[float] = []
         self.messages: list[str] = []
-        self.best: tuple[float, tuple, tuple] | None = None  # (area, links, artificial)
-        self.best_any: tuple[float, int, tuple, tuple] | None = None
-        self.best_components = 0
+        self.best: _Scored | None = None  # the acceptable design of highest score
+        self.best_any: _Scored | None = None  # the design of highest fallback rank
         self.stopped = False
 
     def _note(self, message: str) -> None:
@@ -189,7 +208,7 @@ class _Evaluator:
         if message not in self.messages and len(self.messages) < _MAX_MESSAGES:
             self.messages.append(message)
 
-    def evaluate(self, links: tuple, art: tuple) -> tuple[float, int, bool]:
+    def evaluate(self, links: tuple, art: tuple) -> _Scored:
         key = (links, art)
         hit = self.memo.get(key)
         if hit is not None:
@@ -199,32 +218,46 @@ class _Evaluator:
                 warnings.simplefilter("always")
                 ws = compute(links, art, self.physical, self.failures)
                 area, pieces = ws.area("WF"), ws.components("WF")
+                ev = self.goal.evaluate(ws)
             for w in caught:
                 self._note(f"{type(w.message).__name__} at {_design_text(links, art)}: {w.message}")
-            ok = pieces <= 1 or not self.connected
         except Exception as exc:  # noqa: BLE001 - one failed design must not end a search
             self._note(f"{type(exc).__name__} at {_design_text(links, art)}: {exc}")
-            area, pieces, ok = 0.0, 0, False
-        self.memo[key] = (area, pieces, ok)
-        if ok and (self.best is None or area > self.best[0]):
-            self.best = (area, links, art)
-            self.best_components = pieces
-        if self.best_any is None or area > self.best_any[0]:
-            self.best_any = (area, pieces, links, art)
-        best = 0.0 if self.best is None else self.best[0]
+            area, pieces, ev = 0.0, 0, self.goal.failed
+        scored = _Scored(ev, area, pieces, links, art)
+        self.memo[key] = scored
+        if ev.acceptable and (self.best is None or ev.score > self.best.evaluation.score):
+            self.best = scored
+        if self.best_any is None or ev.fallback > self.best_any.evaluation.fallback:
+            self.best_any = scored
+        best = self.best_score()
         self.history.append(best)
         if self.progress is not None:
             fraction = min(len(self.history) / self.budget, 1.0)
             if self.progress(fraction, best) is False:
                 self.stopped = True
                 raise _Stop
-        return area, pieces, ok
+        return scored
+
+    def best_score(self) -> float:
+        """The best acceptable score so far (0 before any)."""
+        return 0.0 if self.best is None else self.best.evaluation.score
 
     def objective(self, x: npt.NDArray[np.float64]) -> float:
-        """Negative acceptable WF area (0 for an unacceptable design), for minimisation."""
+        """The negative merit of a parameter vector's design, for minimisation."""
         links, art = self.space.design(x)
-        area, _, ok = self.evaluate(links, art)
-        return -area if ok else 0.0
+        return 0.0 - self.evaluate(links, art).evaluation.merit  # 0.0 - 0.0 is +0.0
+
+
+@dataclass(frozen=True)
+class _Scored:
+    """One evaluated design: the objective's evaluation, WF's area and pieces, the design."""
+
+    evaluation: Evaluation
+    area: float
+    pieces: int
+    links: tuple
+    art: tuple
 
 
 def _design_text(links: tuple, art: tuple) -> str:
@@ -349,6 +382,10 @@ def optimize(
     bounds: Mapping[int | str, Sequence[float]] | None = None,
     progress: Progress | None = None,
     initial: Sequence[Sequence[Sequence[float]]] | None = None,
+    objective: str | Objective = "WF",
+    failure_probability: Sequence[float] | None = None,
+    failure_rates: Sequence[float] | None = None,
+    mission_time: float | None = None,
 ) -> OptimizeResult:
     """Find artificial joint limits (and optionally link lengths) that maximise WF's area.
 
@@ -402,9 +439,10 @@ def optimize(
         Search ranges in degrees per joint (key 1, 2, 3): with ``symmetric``
         the range of the half-width ``a_i``, otherwise a box ``(lo, hi)`` the
         limits must lie in. Keys ``"L1"``-``"L3"`` bound the link lengths.
-    progress : callable(fraction, best_area), optional
+    progress : callable(fraction, best_score), optional
         Called after every evaluation with the fraction of the evaluation
-        budget used and the best acceptable WF area so far, and once more
+        budget used and the best acceptable score so far (WF's area for
+        ``objective="WF"``), and once more
         with fraction 1.0 at the end (the polish may stop before its budget).
         Returning ``False`` stops the search (the result then has
         ``stopped=True``).
@@ -416,6 +454,23 @@ def optimize(
         and evaluated first, in order; the best acceptable one joins
         differential evolution's initial population (scipy's ``x0``), so the
         result is at least as good as every starting design.
+    objective : {"WF", "expected"} or Objective
+        What to maximise: ``"WF"``, the exact area of WF (the default);
+        ``"expected"``, the expected area that stays reachable after one
+        joint of F fails, ``sum_i w_i area(W0 & W_i)``
+        (:func:`ftws.tolerance.expected_area`), with ``w_i`` from
+        ``failure_probability`` (or ``failure_rates`` and ``mission_time``)
+        as in :func:`ftws.tolerance.failure_weights`, checked once. An
+        :class:`ftws.objectives.Objective` is used as it is (the seam
+        :func:`ftws.design_for_task` uses). ``connected`` applies to WF
+        whatever the objective.
+    failure_probability : sequence of 3 floats, optional
+        ``p_i`` per joint, in ``[0, 1]``, for ``objective="expected"`` only.
+    failure_rates : sequence of 3 floats, optional
+        Instead of ``failure_probability``: failure rates per joint, with
+        ``mission_time`` (``p_i = 1 - exp(-rate_i t)``).
+    mission_time : float, optional
+        Positive; goes with ``failure_rates``.
 
     Returns
     -------
@@ -429,7 +484,10 @@ def optimize(
         or bounds outside the physical limits, ``symmetric`` with a physical
         range not containing 0, ``total_length <= 0``, ``total_length``
         without ``optimize_links``, malformed bounds, or ``maxiter``,
-        ``popsize``, ``polish_evals`` out of range, or a malformed ``initial``.
+        ``popsize``, ``polish_evals`` out of range, a malformed ``initial``,
+        an unknown ``objective``, ``"expected"`` without probabilities (or
+        probabilities with ``"WF"``), or bad probabilities (negative, NaN,
+        above 1, all zero over F, not one per joint: naming the field).
 
     Examples
     --------
@@ -441,6 +499,10 @@ def optimize(
     Traceback (most recent call last):
     ...
     ValueError: fixed: unknown joint 4; valid joints are 1, 2, 3
+    >>> r = optimize((1, 2, 1), fixed=fixed, maxiter=0, popsize=2, polish_evals=0,
+    ...              objective="expected", failure_probability=(0.5, 0.3, 0.2))
+    >>> r.objective, r.score >= r.area  # WF lies in every W0 & W_i
+    ('expected', True)
     """
     start = time.perf_counter()
     for name, value, least in (("maxiter", maxiter, 0), ("popsize", popsize, 1)):
@@ -455,6 +517,14 @@ def optimize(
     if progress is not None and not callable(progress):
         raise ValueError(f"progress must be callable(fraction, best_area), got {progress!r}")
     phys, fails = normalise_physical(links, physical, failures)
+    goal = make_objective(
+        objective,
+        fails,
+        connected=bool(connected),
+        failure_probability=failure_probability,
+        failure_rates=failure_rates,
+        mission_time=mission_time,
+    )
     starts = _initial_designs(initial)
     link_tuple = (float(links[0]), float(links[1]), float(links[2]))  # checked above
     space = build_search_space(
@@ -496,7 +566,7 @@ def optimize(
         space,
         phys,
         fails,
-        bool(connected),
+        goal,
         progress,
         len(starts) + pre_budget + de_budget + (polish_evals if n else 1),
     )
@@ -527,9 +597,9 @@ def optimize(
                     _polish(evaluator.objective, pre.x, pre_space.bounds(), int(polish_evals))
                 evaluator.space = space
                 if evaluator.best is not None:
-                    x0 = space.params(evaluator.best[1], evaluator.best[2])
+                    x0 = space.params(evaluator.best.links, evaluator.best.art)
             if starts and x0 is None and evaluator.best is not None:
-                x0 = space.params(evaluator.best[1], evaluator.best[2])
+                x0 = space.params(evaluator.best.links, evaluator.best.art)
             de = differential_evolution(
                 evaluator.objective,
                 box,
@@ -549,23 +619,23 @@ def optimize(
     except _Stop:
         pass
     if progress is not None and not evaluator.stopped:
-        progress(1.0, 0.0 if evaluator.best is None else evaluator.best[0])
+        progress(1.0, evaluator.best_score())
 
-    if evaluator.best is not None:
-        area, best_links, best_art = evaluator.best
-        pieces, success = evaluator.best_components, True
-    else:
+    best, success = evaluator.best, True
+    if best is None:
         assert evaluator.best_any is not None
-        area, pieces, best_links, best_art = evaluator.best_any
-        success = False
+        best, success = evaluator.best_any, False
     return OptimizeResult(
-        design=Design.from_values(best_links, best_art, phys, fails),
-        area=area,
-        components=pieces,
+        design=Design.from_values(best.links, best.art, phys, fails),
+        area=best.area,
+        components=best.pieces,
         success=success,
         history=tuple(evaluator.history),
         evaluations=len(evaluator.history),
         seconds=time.perf_counter() - start,
         stopped=evaluator.stopped,
         engine_messages=tuple(evaluator.messages),
+        objective=goal.name,
+        score=best.evaluation.score,
+        record=dict(best.evaluation.record),
     )

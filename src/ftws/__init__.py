@@ -17,6 +17,7 @@ from .regions import BoundaryPiece, Region
 from .robot import REGION_NAMES, Design, JointLimits, Robot
 from .selfmotion import NullTrace, SelfMotionManifold, preimage, trace_null_vector
 from .sweeps import SweepParameter, SweepRow, sweep, sweep_figure, sweep_values
+from .taskdesign import TaskDesignResult, design_for_task
 from .taskpaths import PathVerdict, path_after_failure
 from .tasks import Task, TaskReport, check_task
 from .tolerance import (
@@ -56,6 +57,7 @@ __all__ = [
     "SelfMotionManifold",
     "SweepParameter",
     "Task",
+    "TaskDesignResult",
     "TaskReport",
     "ToleranceCell",
     "ToleranceMap",
@@ -69,6 +71,7 @@ __all__ = [
     "check_failure_probability",
     "compute",
     "compute_robot",
+    "design_for_task",
     "expected_area",
     "failure_weights",
     "forward_kinematics",

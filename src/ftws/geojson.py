@@ -33,7 +33,8 @@ from typing import TYPE_CHECKING
 import shapely
 
 from .names import FAILURE_TOLERANT, PRE_FAILURE, REGION_NAMES, locked_joint
-from .tolerance import failure_weights, tolerance_map
+from .probabilities import failure_weights
+from .tolerance import tolerance_map
 
 if TYPE_CHECKING:
     from .workspace import Workspace

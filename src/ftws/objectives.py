@@ -30,7 +30,8 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Protocol, runtime_checkable
 
 from .names import FAILURE_TOLERANT, JOINTS
-from .tolerance import failure_weights, intersection_region
+from .probabilities import failure_weights
+from .tolerance import intersection_region
 
 if TYPE_CHECKING:
     from .workspace import Workspace

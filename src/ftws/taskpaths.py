@@ -64,10 +64,12 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from . import validation
 from .angles import in_interval, interval_offset
 from .membership import locked_configurations
+from .names import JOINTS
 from .robot import JointLimits, Robot
-from .tolerances import GOLDEN
+from .tolerances import GOLDEN, ON_SEGMENT_SLACK, ROOT_COS_SLACK
 
 __all__ = ["PathBreak", "PathVerdict", "branch_stretches", "path_after_failure"]
 
@@ -75,11 +77,6 @@ Array = npt.NDArray[np.float64]
 Complex = npt.NDArray[np.complex128]
 Stretch = tuple[float, float]
 
-#: Slack on ``|c| <= 1`` when solving ``cos(theta - phi) = c``: a double root
-#: (a tangency) pushed just past 1 by rounding is kept. Extra events are safe.
-_ROOT_SLACK = 1e-9
-#: A tangency counts as on the segment within this fraction of it.
-_ON_SEGMENT_SLACK = 1e-9
 #: Points evaluated at once (bounds the memory of the vectorised tests).
 _CHUNK = 1 << 18
 #: Name of each branch, by index.
@@ -182,7 +179,7 @@ def _circles(links: Sequence[float], locked: int, ranges: Sequence[JointLimits])
     """The annulus boundary and the limit loci of the 2R arm left when ``locked`` fails."""
     l1, l2, l3 = (float(v) for v in links)
     nan = math.nan
-    ends = {j: ranges[j - 1].ends() for j in (1, 2, 3)}
+    ends = {j: ranges[j - 1].ends() for j in JOINTS}
     if locked == 1:  # 2R l2, l3 based at l1 e(theta): everything turns with theta
         out = [_Circle(0, l1, l2 + l3, 0, 0, 0, nan), _Circle(0, l1, abs(l2 - l3), 0, 0, 0, nan)]
         out += [_Circle(0, l1 + l2 * _e(b), l3, 0, 0, 2, b) for b in ends[2]]
@@ -207,7 +204,7 @@ def _re_roots(w: Complex, c: Array) -> Array:
     aw = np.abs(w)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         ratio = c / aw  # huge or NaN where |w| is tiny: no root there
-    ok = (aw > 0) & np.isfinite(ratio) & (np.abs(ratio) <= 1.0 + _ROOT_SLACK)
+    ok = (aw > 0) & np.isfinite(ratio) & (np.abs(ratio) <= 1.0 + ROOT_COS_SLACK)
     d = np.arccos(np.clip(np.where(ok, ratio, 0.0), -1.0, 1.0))
     base = -np.angle(w)
     roots = np.stack([base + d, base - d], axis=-1)
@@ -241,7 +238,7 @@ def _param(p: Complex, v: Complex, x: Complex) -> Array:
 
 
 def _on_segment(u: Array) -> npt.NDArray[np.bool_]:
-    return (u >= -_ON_SEGMENT_SLACK) & (u <= 1.0 + _ON_SEGMENT_SLACK)
+    return (u >= -ON_SEGMENT_SLACK) & (u <= 1.0 + ON_SEGMENT_SLACK)
 
 
 def _tangent_events(circle: _Circle, p: Complex, v: Complex) -> Array:
@@ -499,12 +496,6 @@ def _check_path(path: npt.ArrayLike) -> Complex:
     return z
 
 
-def _check_joint(joint: object) -> int:
-    if isinstance(joint, bool) or joint not in (1, 2, 3):
-        raise ValueError(f"joint must be 1, 2 or 3, got {joint!r}")
-    return int(joint)
-
-
 def _cause_text(cause: int, ranges: Sequence[JointLimits]) -> str:
     if cause == 0:
         return "out of reach of the healthy joints"
@@ -553,7 +544,7 @@ def branch_stretches(
     (((1.5, 2.0),), ((1.5, 2.0),))
     """
     vertices = _check_path(path)
-    locked = _check_joint(joint)
+    locked = validation.joint(joint)
     theta = float(theta)
     if not math.isfinite(theta):
         raise ValueError(f"theta must be a finite angle in radians, got {theta!r}")
@@ -612,7 +603,7 @@ def path_after_failure(
     [-10.0, 10.0]
     """
     vertices = _check_path(path)
-    chosen = robot.failures if joints is None else tuple(_check_joint(j) for j in joints)
+    chosen = robot.failures if joints is None else tuple(validation.joint(j) for j in joints)
     length = float(np.sum(np.abs(np.diff(vertices))))
     out = []
     for joint in chosen:

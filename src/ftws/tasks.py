@@ -25,7 +25,7 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from pathlib import Path
 from types import MappingProxyType
 from typing import TYPE_CHECKING, Any
@@ -34,7 +34,7 @@ import numpy as np
 import numpy.typing as npt
 import shapely
 
-from .names import FAILURE_TOLERANT, PRE_FAILURE, REGION_NAMES, post_failure_region
+from .names import FAILURE_TOLERANT, JOINTS, PRE_FAILURE, REGION_NAMES, post_failure_region
 from .taskfiles import (
     MAX_TASK_POINTS,
     TASK_KINDS,
@@ -46,6 +46,7 @@ from .taskfiles import (
     read_csv,
     read_geojson,
 )
+from .taskfit import empty_like, outside_stretches, task_fit
 from .taskpaths import PathVerdict, path_after_failure
 
 if TYPE_CHECKING:
@@ -66,8 +67,6 @@ Array = npt.NDArray[np.float64]
 #: At most this many points outside WF get an :meth:`~ftws.Workspace.explain` reason
 #: (each costs a few milliseconds); the rest are counted in ``TaskReport.unexplained``.
 MAX_EXPLAINED = 1000
-#: Samples per stretch outside a region when measuring how far it sticks out.
-_DEPTH_SAMPLES = 1000
 
 
 # -- input checks ----------------------------------------------------------------------
@@ -376,8 +375,28 @@ class Task:
 # -- the report --------------------------------------------------------------------------
 
 
+def _rebuild(cls: type, values: dict[str, Any], mappings: tuple[str, ...]) -> Any:
+    for name in mappings:
+        values[name] = MappingProxyType(values[name])
+    return cls(**values)
+
+
+class _Picklable:
+    """Pickle a frozen dataclass whose read-only mappings (``MappingProxyType``) cannot be.
+
+    Reports cross process boundaries (a design search in a worker process).
+    """
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        values = {f.name: getattr(self, f.name) for f in fields(self)}  # type: ignore[arg-type]  # a dataclass
+        mappings = tuple(k for k, v in values.items() if isinstance(v, MappingProxyType))
+        for name in mappings:
+            values[name] = dict(values[name])
+        return (_rebuild, (type(self), values, mappings))
+
+
 @dataclass(frozen=True, eq=False)
-class PointReason:
+class PointReason(_Picklable):
     """Why one point of a task is outside WF: the verdicts of :meth:`~ftws.Workspace.explain`.
 
     Attributes
@@ -406,7 +425,7 @@ class PointReason:
 
 
 @dataclass(frozen=True, eq=False)
-class TaskReport:
+class TaskReport(_Picklable):
     """How a task fares against one design's WF (see :func:`check_task`).
 
     Attributes
@@ -571,7 +590,7 @@ def _verdict_summary(verdict: PathVerdict) -> dict[str, Any]:
 def _memberships(ws: Workspace, xy: Array) -> dict[str, npt.NDArray[np.bool_]]:
     """Exact membership of points in every region (WF from its parts, as its definition)."""
     out = {PRE_FAILURE: ws.contains(PRE_FAILURE, xy)}
-    for joint in (1, 2, 3):
+    for joint in JOINTS:
         name = post_failure_region(joint)
         out[name] = ws.contains(name, xy)
     wf = out[PRE_FAILURE].copy()
@@ -579,73 +598,6 @@ def _memberships(ws: Workspace, xy: Array) -> dict[str, npt.NDArray[np.bool_]]:
         wf &= out[post_failure_region(joint)]
     out[FAILURE_TOLERANT] = wf
     return out
-
-
-def _samples(part: shapely.Geometry, step: float) -> Array:
-    """Points on a line, or on and inside a polygon, at most about ``step`` apart."""
-    edge = shapely.get_coordinates(shapely.segmentize(part, step))
-    if part.geom_type not in ("Polygon", "MultiPolygon"):
-        return edge
-    x0, y0, x1, y1 = part.bounds
-    xs, ys = np.arange(x0, x1 + step, step), np.arange(y0, y1 + step, step)
-    gx, gy = (a.ravel() for a in np.meshgrid(xs, ys))
-    inner = shapely.contains_xy(part, gx, gy)
-    return np.concatenate([edge, np.stack([gx[inner], gy[inner]], axis=1)])
-
-
-def _sample_step(part: shapely.Geometry, chord: float) -> float:
-    if part.geom_type in ("Polygon", "MultiPolygon"):
-        x0, y0, x1, y1 = part.bounds
-        size = math.sqrt(max((x1 - x0) * (y1 - y0), 0.0) / _DEPTH_SAMPLES)
-        size = max(size, part.length / _DEPTH_SAMPLES)
-    else:
-        size = part.length / _DEPTH_SAMPLES
-    return max(chord, size)
-
-
-def _outside_stretches(
-    ws: Workspace, name: str, task: Task, chord: float
-) -> tuple[list[shapely.Geometry], list[tuple[float, Array]], float]:
-    """The parts of a path or area outside region ``name``, how deep, and the sampling step.
-
-    A part that leaves the polygon by more than the chord error is outside
-    the exact region; a shallower one counts only if the exact test fails at
-    its deepest point. Returns the parts, ``(depth, deepest point)`` for
-    each, and the largest sampling step used.
-    """
-    region = ws.geometry(name)
-    geom = task.geometry
-    diff = geom if region.is_empty else shapely.difference(geom, region)
-    dim = 1 if task.kind == "path" else 2
-    parts = [
-        p for p in shapely.get_parts(diff) if not p.is_empty and shapely.get_dimensions(p) == dim
-    ]
-    kept: list[shapely.Geometry] = []
-    depths: list[tuple[float, Array]] = []
-    worst_step = 0.0
-    for part in parts:
-        step = _sample_step(part, chord)
-        pts = _samples(part, step)
-        if region.is_empty:
-            depth, deepest = math.inf, pts[0]
-        else:
-            dist = shapely.distance(shapely.points(pts), region)
-            k = int(np.argmax(dist))
-            depth, deepest = float(dist[k]), pts[k]
-        if depth <= chord and ws.contains(name, deepest[None])[0]:
-            continue
-        kept.append(part)
-        depths.append((depth, deepest))
-        worst_step = max(worst_step, step)
-    return kept, depths, worst_step
-
-
-def _empty_like(kind: str) -> shapely.Geometry:
-    if kind == "points":
-        return shapely.MultiPoint()
-    if kind == "path":
-        return shapely.MultiLineString()
-    return shapely.MultiPolygon()
 
 
 def check_task(ws: Workspace, task: Task, *, after_failure: bool = True) -> TaskReport:
@@ -690,57 +642,28 @@ def check_task(ws: Workspace, task: Task, *, after_failure: bool = True) -> Task
     chord = float(ws.max_error)
     verts = task.vertices
     member = _memberships(ws, verts)
-    wf_inside = member[FAILURE_TOLERANT]
     indices = {n: tuple(np.flatnonzero(~member[n]).tolist()) for n in REGION_NAMES}
-    wf_geom = ws.geometry(FAILURE_TOLERANT)
-    wf_edge = wf_geom.boundary
+    fit = task_fit(ws, task, member[FAILURE_TOLERANT])
     explain_points: list[tuple[int | None, Array]] = [
-        (int(k), verts[k]) for k in indices[FAILURE_TOLERANT]
+        (int(k), verts[k]) for k in fit.outside_indices
     ]
-    margin_error = chord
-    coverage: float | None = None
-
-    def edge_distance(xy: Array) -> Array:
-        if wf_geom.is_empty:
-            return np.full(len(xy), math.inf)
-        return shapely.distance(shapely.points(xy), wf_edge)
-
-    if task.kind == "points":
-        parts = {
-            n: shapely.multipoints(verts[~member[n]]) if indices[n] else _empty_like("points")
-            for n in REGION_NAMES
-        }
-        inside = bool(np.all(wf_inside))
-        dist = edge_distance(verts)
-        margin = float(np.min(np.where(wf_inside, dist, -dist)))
-    else:
-        parts = {}
-        wf_depths: list[tuple[float, Array]] = []
-        for name in REGION_NAMES:
-            kept, depths, step = _outside_stretches(ws, name, task, chord)
-            parts[name] = shapely.union_all(kept) if kept else _empty_like(task.kind)
-            if name == FAILURE_TOLERANT:
-                wf_depths = depths
-                margin_error = chord + step
-        inside = not indices[FAILURE_TOLERANT] and not wf_depths
-        if inside:
-            margin = float(shapely.distance(task.geometry, wf_edge))
-        elif wf_geom.is_empty:
-            margin = -math.inf
+    parts = {FAILURE_TOLERANT: fit.outside_part}
+    for name in REGION_NAMES:
+        if name == FAILURE_TOLERANT:
+            continue
+        if task.kind == "points":
+            bad = ~member[name]
+            parts[name] = shapely.multipoints(verts[bad]) if indices[name] else empty_like("points")
         else:
-            out_vertices = verts[list(indices[FAILURE_TOLERANT])]
-            sticks_out = [d for d, _ in wf_depths] + edge_distance(out_vertices).tolist()
-            margin = -max(sticks_out)
-        # The deepest point of a stretch is often one of its vertices: explain it once.
-        explain_points += [
-            (None, deepest)
-            for _, deepest in wf_depths
-            if not np.any(np.all(verts == deepest, axis=1))
-        ]
-        if task.kind == "area":
-            geom = task.geometry
-            inter = 0.0 if wf_geom.is_empty else shapely.intersection(geom, wf_geom).area
-            coverage = float(inter / geom.area)
+            kept, _, _ = outside_stretches(ws, name, task, chord)
+            parts[name] = shapely.union_all(kept) if kept else empty_like(task.kind)
+    # The deepest point of a stretch is often one of its vertices: explain it once.
+    explain_points += [
+        (None, deepest)
+        for _, deepest in fit.deepest
+        if not np.any(np.all(verts == deepest, axis=1))
+    ]
+    inside, margin = fit.inside, fit.margin
     reasons = tuple(
         PointReason(
             point=(float(xy[0]), float(xy[1])),
@@ -757,10 +680,10 @@ def check_task(ws: Workspace, task: Task, *, after_failure: bool = True) -> Task
         ok=bool(inside and all(v.ok for v in verdicts)),
         inside=bool(inside),
         outside_indices=MappingProxyType(indices),
-        outside_parts=MappingProxyType(parts),
+        outside_parts=MappingProxyType({n: parts[n] for n in REGION_NAMES}),
         margin=margin,
-        margin_error=margin_error,
-        coverage=coverage,
+        margin_error=fit.margin_error,
+        coverage=fit.coverage if task.kind == "area" else None,
         chord_error=chord,
         reasons=reasons,
         unexplained=max(0, len(explain_points) - MAX_EXPLAINED),

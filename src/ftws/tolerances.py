@@ -52,8 +52,10 @@ __all__ = [
     "REACHED_TOL",
     "DLS_DAMPING",
     "DLS_MIN_DAMPING",
+    "REACH_SLACK",
     # areas
     "AREA_ROUNDING",
+    "CELL_AREA_ROUNDING",
     # angles (radians)
     "ANGLE_TOL",
     "JUNCTION_TOL",
@@ -87,6 +89,9 @@ __all__ = [
     "POLISH_MIN_FRACTION",
     "POLISH_FATOL",
     "STEP_SLACK",
+    "ROOT_COS_SLACK",
+    "ON_SEGMENT_SLACK",
+    "FACE_CLEARANCE",
     # degrees
     "FULL_CIRCLE_SLACK_DEG",
     # counts
@@ -173,11 +178,15 @@ REACHED_TOL = 1e-10
 DLS_DAMPING = 0.05
 #: Smallest such damping (also the regularisation of the IK's Newton projection).
 DLS_MIN_DAMPING = 1e-6
+#: A task point beyond the reach (or inside the base's hole) by less than this is not refused.
+REACH_SLACK = 1e-12
 
 # -- areas, relative to the reach squared ----------------------------------------------------
 
 #: Rounding allowed between a polygon's area and the exact one, and below zero for an empty region.
 AREA_ROUNDING = 1e-12
+#: A tolerance-map cell (a signed sum of up to 8 exact areas) within this of zero is empty.
+CELL_AREA_ROUNDING = 1e-12
 
 # -- angles, radians -----------------------------------------------------------------------------
 
@@ -245,6 +254,13 @@ POLISH_MIN_FRACTION = 1e-6
 POLISH_FATOL = 1e-10
 #: Slack (in steps) for the last value of ``sweep_values`` landing on ``stop``.
 STEP_SLACK = 1e-9
+#: Slack on ``|c| <= 1`` when a path event solves ``cos(theta - phi) = c``: a double
+#: root (a tangency) pushed just past 1 by rounding is kept (extra events are safe).
+ROOT_COS_SLACK = 1e-9
+#: A tangency counts as on a path's segment within this fraction of the segment.
+ON_SEGMENT_SLACK = 1e-9
+#: A tolerance-map face's interior point must lie this many chord errors from its edges.
+FACE_CLEARANCE = 4.0
 
 # -- degrees, at the input edge ---------------------------------------------------------------
 

@@ -457,3 +457,142 @@ def test_new_subcommands_help(capsys: pytest.CaptureFixture[str]) -> None:
     assert "--allow-split" in capsys.readouterr().out
     assert main(["sweep", "--help"]) == 0
     assert "--vary" in capsys.readouterr().out
+
+
+# -- ftws compute --map / --geojson / --failure-probability -------------------------
+P = ["--failure-probability", "0.05", "0.03", "0.02"]
+
+
+def test_compute_map_prints_the_cell_table(
+    capsys: pytest.CaptureFixture[str], paper_ws: ftws.Workspace
+) -> None:
+    assert main(["compute", *PAPER, "--map"]) == 0
+    out = capsys.readouterr().out
+    tm = paper_ws.tolerance_map()
+    assert "Tolerance map: the cells of W0 by the failures their points survive" in out
+    for row in tm.rows():
+        label = "{" + ", ".join(map(str, row["survives"])) + "}"  # type: ignore[call-overload]
+        line = next(line for line in out.splitlines() if line.startswith(label + " "))
+        area, share, _, pieces = line[len(label) :].split()
+        assert float(area) == pytest.approx(row["area"], abs=5e-7)  # six decimals
+        assert int(pieces) == row["pieces"]
+    assert "Expected area" not in out  # no probabilities, no expected area
+
+
+def test_compute_expected_area_json_and_geojson(
+    capsys: pytest.CaptureFixture[str], paper_ws: ftws.Workspace, tmp_path: Path
+) -> None:
+    target = tmp_path / "ws.geojson"
+    assert main(["compute", *PAPER, "--map", *P, "--geojson", str(target), "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    p = (0.05, 0.03, 0.02)
+    assert data["expected_area"] == paper_ws.expected_area(p)
+    assert data["weights"] == list(ftws.failure_weights((1, 2, 3), p))
+    rows = paper_ws.tolerance_map().rows()
+    assert [r["name"] for r in data["tolerance_map"]] == [r["name"] for r in rows]
+    w = data["weights"]
+    for row in data["tolerance_map"]:
+        assert row["survival"] == pytest.approx(sum(w[j - 1] for j in row["survives"]), abs=1e-15)
+    geo = json.loads(target.read_text())
+    assert geo == json.loads(json.dumps(paper_ws.to_geojson(p)))
+    assert main(["compute", *PAPER, *P]) == 0  # the table says it too, without --map
+    out = capsys.readouterr().out
+    assert f"Expected area still reachable after one failure: {data['expected_area']:.6f}" in out
+    assert "Tolerance map" not in out and f"wrote {target}" not in out
+
+
+def test_compute_failure_rates_with_mission_time(
+    capsys: pytest.CaptureFixture[str], paper_ws: ftws.Workspace
+) -> None:
+    argv = ["compute", *PAPER, "--failure-rates", "1e-3", "2e-3", "5e-4", "--mission-time", "50"]
+    assert main([*argv, "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    expected = paper_ws.expected_area(failure_rates=(1e-3, 2e-3, 5e-4), mission_time=50.0)
+    assert data["expected_area"] == expected
+
+
+@pytest.mark.parametrize(
+    ("extra", "fragments"),
+    [
+        (
+            ["--failure-probability", "0.1", "-0.2", "0.1"],
+            ["--failure-probability", "[1]", "must be >= 0", "-0.2"],
+        ),
+        (["--failure-probability", "0.1", "nan", "0.1"], ["joint 2", "finite", "nan"]),
+        (["--failure-probability", "0.1", "0.1"], ["must have 3 entries (one per joint), got 2"]),
+        (
+            ["--failure-probability", "0", "0", "0.3", "--failures", "1", "2"],
+            ["positive for at least one joint of the failure set (1, 2)"],
+        ),
+        (["--failure-rates", "1e-3", "1e-3", "1e-3"], ["--failure-rates need --mission-time"]),
+        (
+            ["--failure-rates", "1e-3", "1e-3", "1e-3", "--mission-time", "0"],
+            ["mission_time must be a positive finite number"],
+        ),
+        (
+            ["--failure-probability", "0.1", "0.1", "0.1", "--mission-time", "3"],
+            ["--mission-time goes with --failure-rates"],
+        ),
+    ],
+)
+def test_compute_bad_probabilities_exit_2(
+    capsys: pytest.CaptureFixture[str], extra: list[str], fragments: list[str]
+) -> None:
+    assert main(["compute", *PAPER, "--map", *extra]) == 2
+    out, err = capsys.readouterr()
+    assert out == ""
+    _assert_one_line_error(err, *fragments)
+
+
+def test_compute_unwritable_geojson_exits_1(
+    capsys: pytest.CaptureFixture[str], tmp_path: Path
+) -> None:
+    assert main(["compute", *PAPER, "--geojson", str(tmp_path / "no" / "ws.geojson")]) == 1
+    _assert_one_line_error(capsys.readouterr().err, "--geojson")
+
+
+# -- ftws optimize --objective expected ----------------------------------------------
+def test_optimize_expected_objective(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main([*QUICK_OPTIMIZE, "--objective", "expected", *P, "--json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    ws = ftws.compute(data["links"], data["artificial"], data["physical"], data["failures"])
+    assert data["objective"] == "expected"
+    assert data["score"] == ws.expected_area((0.05, 0.03, 0.02))
+    assert data["area"] == ws.area("WF")
+    assert main([*QUICK_OPTIMIZE, "--objective", "expected", *P]) == 0
+    out = capsys.readouterr().out
+    assert out.startswith(f"best expected area {data['score']:.6f} (WF area ")
+
+
+@pytest.mark.parametrize(
+    ("extra", "fragments"),
+    [
+        (["--objective", "expected"], ["--objective expected needs --failure-probability"]),
+        (P, ["go with --objective expected"]),
+        (
+            ["--objective", "expected", "--failure-probability", "2", "0", "0"],
+            ["failure_probability[0] (joint 1) must be <= 1, got 2.0"],
+        ),
+    ],
+)
+def test_optimize_bad_objective_exits_2(
+    capsys: pytest.CaptureFixture[str], extra: list[str], fragments: list[str]
+) -> None:
+    assert main([*QUICK_OPTIMIZE, *extra]) == 2
+    out, err = capsys.readouterr()
+    assert out == ""
+    _assert_one_line_error(err, *fragments)
+
+
+def test_optimize_expected_progress_label(
+    capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    class Terminal(io.StringIO):
+        def isatty(self) -> bool:
+            return True
+
+    fake = Terminal()
+    monkeypatch.setattr(sys, "stderr", fake)
+    assert main([*QUICK_OPTIMIZE, "--objective", "expected", *P, "--json"]) == 0
+    capsys.readouterr()
+    assert "100%  best expected area " in fake.getvalue()

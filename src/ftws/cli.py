@@ -1,10 +1,14 @@
-"""The ``ftws`` command line: ``ftws compute``, ``optimize``, ``sweep`` and ``atlas``.
+"""The ``ftws`` command line: ``ftws compute``, ``optimize``, ``sweep``, ``task`` and ``atlas``.
 
-``compute`` prints areas and writes figures; ``optimize`` searches the
-artificial limits (and optionally link lengths) with the largest WF, with a
-progress bar on stderr when stderr is a terminal; ``sweep`` tabulates every
-region while one parameter runs over a range, and can plot WF against it;
-``atlas`` (in :mod:`ftws.atlas_cli`) maps the best WF over link proportions.
+``compute`` prints areas and writes figures (and, with ``--map``, the
+failure-tolerance map; ``--geojson`` writes regions and cells); ``optimize``
+searches the artificial limits (and optionally link lengths) with the largest
+WF (or, with ``--objective expected``, the largest expected surviving area),
+with a progress bar on stderr when stderr is a terminal; ``sweep`` tabulates
+every region while one parameter runs over a range, and can plot WF against
+it; ``task`` (in :mod:`ftws.task_cli`) checks a task file against a design or
+designs limits for it; ``atlas`` (in :mod:`ftws.atlas_cli`) maps the best WF
+over link proportions. The options they share are in :mod:`ftws.cli_common`.
 
 Angles on the command line are in degrees, as in :func:`ftws.compute`.
 Subcommands are registered in :data:`_COMMANDS` (name -> help, argument
@@ -23,14 +27,22 @@ import io
 import json
 import sys
 from collections.abc import Callable, Sequence
-from pathlib import Path
-from typing import TextIO
 
 from .atlas_cli import add_atlas_arguments, run_atlas
+from .cli_common import (
+    PROG,
+    ProgressBar,
+    add_probability_arguments,
+    add_robot_arguments,
+    add_search_arguments,
+    artificial_from_args,
+    physical_from_tokens,
+    probability_kwargs,
+    progress_bar,
+    search_kwargs,
+    write_bytes,
+)
 from .design import (
-    DEFAULT_MAXITER,
-    DEFAULT_POLISH_EVALS,
-    DEFAULT_POPSIZE,
     OptimizeResult,
     SweepRow,
     optimize,
@@ -39,80 +51,16 @@ from .design import (
     sweep_values,
 )
 from .export import figure_bytes, title_from_robot
-from .names import JOINTS, N_JOINTS, REGION_NAMES
+from .names import REGION_NAMES
+from .objectives import OBJECTIVES
+from .probabilities import failure_weights
 from .robot import Design
+from .task_cli import add_task_arguments, run_task
 from .workspace import Workspace, compute
 
 __all__ = ["ProgressBar", "main", "physical_from_tokens"]
 
-_PROG = "ftws"
-_FREE_JOINT = "none"
-
-
-def physical_from_tokens(tokens: Sequence[str] | None) -> list[tuple[float, float] | None] | None:
-    """Parse ``--physical`` tokens: per joint two numbers (degrees) or the word ``none``.
-
-    Parameters
-    ----------
-    tokens : sequence of str, or None
-        For example ``["none", "-170", "170", "none"]``. ``None`` (the option
-        was not given) means no physical limits.
-
-    Returns
-    -------
-    list of 3 (pair or None), or None
-        One ``(lo, hi)`` pair in degrees per joint, ``None`` for a free joint.
-        Range checks (``lo <= hi`` and so on) are left to :func:`ftws.compute`.
-
-    Raises
-    ------
-    ValueError
-        For a token that is neither a number nor ``none``, a joint with one
-        number only, or a number of joints other than 3.
-
-    Examples
-    --------
-    >>> physical_from_tokens(["none", "-170", "170", "none"])
-    [None, (-170.0, 170.0), None]
-    >>> physical_from_tokens(["none", "5"])
-    Traceback (most recent call last):
-    ...
-    ValueError: --physical: joint 2 needs two numbers (lo hi) or 'none', got only '5' in 'none 5'
-    """
-    if tokens is None:
-        return None
-    text = " ".join(tokens)
-    joints: list[tuple[float, float] | None] = []
-    k = 0
-    while k < len(tokens):
-        token = tokens[k]
-        if token.lower() == _FREE_JOINT:
-            joints.append(None)
-            k += 1
-            continue
-        pair = []
-        for offset in (0, 1):
-            if k + offset >= len(tokens):
-                raise ValueError(
-                    f"--physical: joint {len(joints) + 1} needs two numbers (lo hi) or "
-                    f"'none', got only {token!r} in {text!r}"
-                )
-            item = tokens[k + offset]
-            try:
-                pair.append(float(item))
-            except ValueError:
-                raise ValueError(
-                    f"--physical: expected a number or 'none' for joint {len(joints) + 1}, "
-                    f"got {item!r} in {text!r}"
-                ) from None
-        joints.append((pair[0], pair[1]))
-        k += 2
-    if len(joints) != N_JOINTS:
-        raise ValueError(
-            f"--physical must describe {N_JOINTS} joints (two numbers or 'none' each), "
-            f"got {len(joints)} in {text!r}"
-        )
-    return joints
+_PROG = PROG
 
 
 def _wf_percent_of_w0(ws: Workspace) -> float | None:
@@ -134,54 +82,9 @@ def _table(ws: Workspace) -> str:
     return "\n".join(lines)
 
 
-# -- shared --------------------------------------------------------------------
-def _write_bytes(data: bytes, target: str, option: str) -> str | None:
-    """Write a file; return an error line (exit status 1) instead of raising."""
-    try:
-        Path(target).write_bytes(data)
-    except OSError as exc:
-        return f"{_PROG}: error: cannot write {option} file {target!r}: {exc}"
-    return None
-
-
-def _add_robot_arguments(parser: argparse.ArgumentParser, *, artificial: bool) -> None:
-    parser.add_argument(
-        "--links",
-        nargs=N_JOINTS,
-        type=float,
-        required=True,
-        metavar=("L1", "L2", "L3"),
-        help="link lengths, positive",
-    )
-    if artificial:
-        parser.add_argument(
-            "--artificial",
-            nargs=2 * N_JOINTS,
-            type=float,
-            required=True,
-            metavar=("LO1", "HI1", "LO2", "HI2", "LO3", "HI3"),
-            help="artificial joint limits in degrees, lo hi per joint",
-        )
-    parser.add_argument(
-        "--physical",
-        nargs="+",
-        metavar="LIMIT",
-        help="physical joint limits in degrees: per joint 'lo hi' or 'none' for a free "
-        "joint, e.g. --physical none -170 170 none (default: all joints free)",
-    )
-    parser.add_argument(
-        "--failures",
-        nargs="+",
-        type=int,
-        default=list(JOINTS),
-        metavar="JOINT",
-        help="joints that may fail, from 1 2 3 (default: 1 2 3)",
-    )
-
-
 # -- compute -----------------------------------------------------------------
 def _add_compute_arguments(parser: argparse.ArgumentParser) -> None:
-    _add_robot_arguments(parser, artificial=True)
+    add_robot_arguments(parser, artificial=True)
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
     parser.add_argument("--png", metavar="FILE", help="write the figure as PNG")
     parser.add_argument("--svg", metavar="FILE", help="write the figure as SVG")
@@ -190,162 +93,119 @@ def _add_compute_arguments(parser: argparse.ArgumentParser) -> None:
         action="store_true",
         help="also draw the candidate boundary curves in the figures",
     )
+    parser.add_argument(
+        "--map",
+        action="store_true",
+        help="also print the failure-tolerance map: W0's cells by the failures their points "
+        "survive (exact area, share of W0, pieces)",
+    )
+    parser.add_argument(
+        "--geojson",
+        metavar="FILE",
+        help="write the regions and the tolerance map's cells as a GeoJSON FeatureCollection",
+    )
+    add_probability_arguments(parser)
+
+
+def _map_rows(ws: Workspace, weights: tuple[float, ...] | None) -> list[dict[str, object]]:
+    rows = ws.tolerance_map().rows()
+    if weights is not None:
+        for row in rows:
+            joints: list[int] = row["survives"]  # type: ignore[assignment]  # rows() says so
+            row["survival"] = float(sum(weights[j - 1] for j in joints))
+    return rows
+
+
+def _map_table(rows: list[dict[str, object]], weights: tuple[float, ...] | None) -> str:
+    lines = [
+        "Tolerance map: the cells of W0 by the failures their points survive",
+        f"{'survives':<12}{'area':>12}{'of W0':>9}{'pieces':>8}"
+        + ("" if weights is None else f"{'survival':>10}"),
+    ]
+    for row in rows:
+        joints: list[int] = row["survives"]  # type: ignore[assignment]  # rows() says so
+        label = "{" + ", ".join(map(str, joints)) + "}"
+        line = (
+            f"{label:<12}{row['area']:>12.6f}{100 * float(row['fraction']):>7.2f} %"  # type: ignore[arg-type]
+            f"{row['pieces']:>8d}"
+        )
+        if weights is not None:
+            line += f"{row['survival']:>10.4f}"
+        lines.append(line)
+    return "\n".join(lines)
 
 
 def _run_compute(args: argparse.Namespace) -> int:
-    artificial = [args.artificial[2 * k : 2 * k + 2] for k in range(N_JOINTS)]
     design = Design.from_values(
-        args.links, artificial, physical_from_tokens(args.physical), args.failures
+        args.links, artificial_from_args(args), physical_from_tokens(args.physical), args.failures
     )
     ws = compute(**design.compute_kwargs())  # type: ignore[arg-type]  # its own keywords
+    probabilities = probability_kwargs(args, ws.robot.failures)
+    weights = failure_weights(ws.robot.failures, **probabilities) if probabilities else None
 
     written: list[str] = []
-    for fmt, target in (("png", args.png), ("svg", args.svg)):
+    outputs: list[tuple[str, str | None, Callable[[], bytes]]] = [
+        ("--png", args.png, lambda: figure_bytes(ws, "png", show_candidates=args.candidates)),
+        ("--svg", args.svg, lambda: figure_bytes(ws, "svg", show_candidates=args.candidates)),
+        (
+            "--geojson",
+            args.geojson,
+            lambda: (json.dumps(ws.to_geojson(**probabilities)) + "\n").encode(),
+        ),
+    ]
+    for option, target, render in outputs:
         if target is None:
             continue
-        data = figure_bytes(ws, fmt, show_candidates=args.candidates)
-        try:
-            Path(target).write_bytes(data)
-        except OSError as exc:
-            print(f"{_PROG}: error: cannot write --{fmt} file {target!r}: {exc}", file=sys.stderr)
+        error = write_bytes(render(), target, option)
+        if error is not None:
+            print(error, file=sys.stderr)
             return 1
         written.append(target)
 
+    rows = _map_rows(ws, weights) if args.map else None
+    expected = None if weights is None else ws.expected_area(**probabilities)
     if args.json:
         payload = dict(ws.summary())
         payload["wf_percent_of_w0"] = _wf_percent_of_w0(ws)
+        if rows is not None:
+            payload["tolerance_map"] = rows
+        if weights is not None:
+            payload["weights"] = list(weights)
+            payload["expected_area"] = expected
         print(json.dumps(payload, indent=2))
-    else:
-        print(_table(ws))
-        for target in written:
-            print(f"wrote {target}")
+        return 0
+    lines = [_table(ws)]
+    if rows is not None:
+        lines += ["", _map_table(rows, weights)]
+    if weights is not None:
+        lines += [
+            "",
+            "Given one failure, the failed joint is 1, 2, 3 with probability "
+            + ", ".join(f"{w:.4g}" for w in weights),
+            f"Expected area still reachable after one failure: {expected:.6f}",
+        ]
+    lines += [f"wrote {target}" for target in written]
+    print("\n".join(lines))
     return 0
 
 
 # -- optimize ----------------------------------------------------------------
-class ProgressBar:
-    r"""A one-line text progress bar, redrawn in place with ``\r``.
-
-    Parameters
-    ----------
-    stream : text stream
-        Where to draw (``sys.stderr`` in the command line).
-    width : int
-        Number of cells of the bar.
-
-    Examples
-    --------
-    >>> buffer = io.StringIO()
-    >>> bar = ProgressBar(buffer, width=10)
-    >>> bar(0.5, 1.234)
-    >>> buffer.getvalue()
-    '\r[#####     ]  50%  best WF 1.234'
-    >>> bar.close()
-    >>> buffer.getvalue()[-1]
-    '\n'
-    """
-
-    def __init__(self, stream: TextIO, width: int = 30) -> None:
-        self.stream = stream
-        self.width = width
-        self._last = ""
-        self._drawn = False
-
-    def __call__(self, fraction: float, best_area: float) -> None:
-        """Redraw the bar at ``fraction`` (0 to 1) with the best WF area so far."""
-        fraction = min(max(float(fraction), 0.0), 1.0)
-        filled = int(round(fraction * self.width))
-        line = (
-            f"[{'#' * filled}{' ' * (self.width - filled)}] {100 * fraction:3.0f}%  "
-            f"best WF {best_area:.4g}"
-        )
-        if line != self._last:
-            self.stream.write("\r" + line)
-            self.stream.flush()
-            self._last = line
-            self._drawn = True
-
-    def close(self) -> None:
-        """End the bar's line (only if something was drawn)."""
-        if self._drawn:
-            self.stream.write("\n")
-            self.stream.flush()
-            self._drawn = False
-
-
-def _fixed_from_tokens(
-    groups: Sequence[Sequence[float]] | None, option: str
-) -> dict[int, Sequence[float]]:
-    """``[[1, -10, 10], ...]`` from ``--fix 1 -10 10`` -> ``{1: (-10.0, 10.0)}``."""
-    out: dict[int, Sequence[float]] = {}
-    for joint, lo, hi in groups or ():
-        if joint not in JOINTS:
-            raise ValueError(f"{option}: joint must be 1, 2 or 3, got {joint:g}")
-        if int(joint) in out:
-            raise ValueError(f"{option}: joint {int(joint)} is given twice")
-        out[int(joint)] = (lo, hi)
-    return out
-
-
 def _add_optimize_arguments(parser: argparse.ArgumentParser) -> None:
-    _add_robot_arguments(parser, artificial=False)
-    parser.add_argument(
-        "--asymmetric",
-        action="store_true",
-        help="search any (lo, hi) per joint instead of symmetric limits (-a, a)",
-    )
+    add_robot_arguments(parser, artificial=False)
     parser.add_argument(
         "--allow-split",
         action="store_true",
         help="accept a WF in several pieces (default: WF must be one piece)",
     )
+    add_search_arguments(parser)
     parser.add_argument(
-        "--fix",
-        nargs=3,
-        type=float,
-        action="append",
-        metavar=("JOINT", "LO", "HI"),
-        help="pin a joint's artificial limits in degrees (repeatable), e.g. --fix 1 -10 10",
+        "--objective",
+        choices=OBJECTIVES,
+        default="WF",
+        help="maximise WF's area (WF, the default) or the expected area that survives one "
+        "failure (expected; needs --failure-probability or --failure-rates)",
     )
-    parser.add_argument(
-        "--bound",
-        nargs=3,
-        type=float,
-        action="append",
-        metavar=("JOINT", "LO", "HI"),
-        help="search range of a joint in degrees (repeatable): of the half-width a "
-        "(symmetric) or a box for (lo, hi) (--asymmetric)",
-    )
-    parser.add_argument(
-        "--optimize-links",
-        action="store_true",
-        help="also search the link lengths, their sum held at --total-length",
-    )
-    parser.add_argument(
-        "--total-length",
-        type=float,
-        metavar="T",
-        help="sum of the link lengths with --optimize-links (default: sum of --links)",
-    )
-    parser.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
-    parser.add_argument(
-        "--maxiter",
-        type=int,
-        default=DEFAULT_MAXITER,
-        help=f"generations of differential evolution (default: {DEFAULT_MAXITER})",
-    )
-    parser.add_argument(
-        "--popsize",
-        type=int,
-        default=DEFAULT_POPSIZE,
-        help=f"population per searched parameter (default: {DEFAULT_POPSIZE})",
-    )
-    parser.add_argument(
-        "--polish-evals",
-        type=int,
-        default=DEFAULT_POLISH_EVALS,
-        help=f"evaluations of the local polish (default: {DEFAULT_POLISH_EVALS})",
-    )
+    add_probability_arguments(parser)
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
 
 
@@ -359,26 +219,26 @@ def _format_limits(result: OptimizeResult) -> list[str]:
 
 def _run_optimize(args: argparse.Namespace) -> int:
     physical = physical_from_tokens(args.physical)
-    fixed = _fixed_from_tokens(args.fix, "--fix")
-    bounds = _fixed_from_tokens(args.bound, "--bound")
-    search_bounds: dict[int | str, Sequence[float]] = {k: v for k, v in bounds.items()}
-    bar = ProgressBar(sys.stderr) if sys.stderr.isatty() else None
+    probabilities = probability_kwargs(args, args.failures)
+    if args.objective == "expected" and not probabilities:
+        raise ValueError(
+            "--objective expected needs --failure-probability (p per joint) or "
+            "--failure-rates with --mission-time"
+        )
+    if args.objective == "WF" and probabilities:
+        raise ValueError("--failure-probability and --failure-rates go with --objective expected")
+    label = "WF" if args.objective == "WF" else "expected area"
+    bar = progress_bar(label)
     try:
         result = optimize(
             args.links,
             args.failures,
             physical,
-            symmetric=not args.asymmetric,
             connected=not args.allow_split,
-            fixed=fixed or None,
-            optimize_links=args.optimize_links,
-            total_length=args.total_length,
-            seed=args.seed,
-            maxiter=args.maxiter,
-            popsize=args.popsize,
-            polish_evals=args.polish_evals,
-            bounds=search_bounds or None,
+            **search_kwargs(args),
             progress=bar,
+            objective=args.objective,
+            **probabilities,
         )
     finally:
         if bar is not None:
@@ -397,8 +257,14 @@ def _run_optimize(args: argparse.Namespace) -> int:
             if not args.allow_split
             else "  (the engine failed on every design)"
         )
+    head = f"best WF area {result.area:.6f} in {result.components} piece(s){status}"
+    if args.objective == "expected":
+        head = (
+            f"best expected area {result.score:.6f} "
+            f"(WF area {result.area:.6f} in {result.components} piece(s)){status}"
+        )
     lines = [
-        f"best WF area {result.area:.6f} in {result.components} piece(s){status}",
+        head,
         f"  links = [{', '.join(f'{v:g}' for v in result.design.links)}]",
         *_format_limits(result),
         f"{result.evaluations} evaluations in {result.seconds:.1f} s (seed {args.seed})",
@@ -413,7 +279,7 @@ def _run_optimize(args: argparse.Namespace) -> int:
 
 # -- sweep -------------------------------------------------------------------
 def _add_sweep_arguments(parser: argparse.ArgumentParser) -> None:
-    _add_robot_arguments(parser, artificial=True)
+    add_robot_arguments(parser, artificial=True)
     parser.add_argument(
         "--vary",
         required=True,
@@ -452,7 +318,7 @@ def _sweep_csv(rows: Sequence[SweepRow]) -> bytes:
 
 
 def _run_sweep(args: argparse.Namespace) -> int:
-    artificial = [args.artificial[2 * k : 2 * k + 2] for k in range(N_JOINTS)]
+    artificial = artificial_from_args(args)
     physical = physical_from_tokens(args.physical)
     try:
         values = sweep_values(args.start, args.stop, args.step)
@@ -469,7 +335,7 @@ def _run_sweep(args: argparse.Namespace) -> int:
     for option, target, render in outputs:
         if target is None:
             continue
-        error = _write_bytes(render(), target, option)
+        error = write_bytes(render(), target, option)
         if error is not None:
             print(error, file=sys.stderr)
             return 1
@@ -511,6 +377,12 @@ _COMMANDS: dict[
         "tabulate every region's area and WF's pieces while one parameter varies",
         _add_sweep_arguments,
         _run_sweep,
+    ),
+    "task": (
+        "check a task (points, a path, an area) against a design's WF, or design limits "
+        "that make it failure tolerant (ftws task check | design)",
+        add_task_arguments,
+        run_task,
     ),
     "atlas": (
         "map the best WF over link proportions at a fixed total length, one optimisation "

@@ -25,20 +25,26 @@ from shapely.geometry.polygon import orient
 from . import validation as check
 from .kinematics import joint_positions
 from .names import REGION_NAMES
-from .palette import CANDIDATE_COLOR, REGION_COLORS, REGION_LABELS
+from .palette import CANDIDATE_COLOR, REGION_COLORS, REGION_LABELS, TASK_COLORS
 from .robot import JointLimits, Robot
 from .workspace import Workspace
 
 if TYPE_CHECKING:
+    from matplotlib.artist import Artist
     from matplotlib.axes import Axes
+    from matplotlib.figure import Figure as MplFigure
     from matplotlib.path import Path as MplPath
+
+    from .tasks import TaskReport
 
 __all__ = [
     "FIGURE_FORMATS",
     "REGION_STYLE",
     "figure_bytes",
+    "plot_task",
     "plot_workspace",
     "save_figure",
+    "task_figure_bytes",
     "title_from_robot",
 ]
 
@@ -94,8 +100,10 @@ _MARGIN = 0.08  # fraction of the reach added around the workspace
 _CANDIDATE_COLOR = CANDIDATE_COLOR
 _ARM_COLOR = "#222222"
 _MARKER_COLOR = "#000000"
-# Drawing order: translucent fills, their edges, the WF fill and edge, the arm, the marker.
+# Drawing order: translucent fills, their edges, the WF fill and edge, the arm, the marker;
+# a task goes over the arm, the parts of it outside WF and its breaks on top.
 _Z_FILL, _Z_EDGE, _Z_WF_FILL, _Z_WF_EDGE, _Z_ARM, _Z_MARKER = 1, 2, 3, 4, 5, 6
+_Z_TASK, _Z_TASK_OUT, _Z_TASK_BREAK = 7, 8, 9
 
 
 def _format_deg(value: float) -> str:
@@ -417,6 +425,12 @@ def plot_workspace(
     ax.grid(True, color="#DDDDDD", linewidth=0.6, zorder=0)
     ax.set_axisbelow(True)
     ax.set_title(title_from_robot(ws.robot) if title is None else title, fontsize=11)
+    _legend(ax, handles)
+    return ax
+
+
+def _legend(ax: Axes, handles: Sequence[Artist]) -> None:
+    """The legend of the figures, outside the axes on the right."""
     ax.legend(
         handles=handles,
         loc="upper left",
@@ -428,7 +442,6 @@ def plot_workspace(
         title_fontsize=10,
         alignment="left",
     )
-    return ax
 
 
 def _rgb(color: str) -> tuple[float, float, float]:
@@ -478,6 +491,10 @@ def figure_bytes(ws: Workspace, fmt: str = "png", **plot_kwargs: object) -> byte
     fig = Figure(figsize=_FIGSIZE)
     ax = fig.add_subplot()
     plot_workspace(ws, ax, **plot_kwargs)  # type: ignore[arg-type]  # checked by plot_workspace
+    return _render(fig, fmt)
+
+
+def _render(fig: MplFigure, fmt: str) -> bytes:
     buffer = io.BytesIO()
     # Leave the creation date (SVG) and the software tag (PNG) out of the metadata.
     metadata = {"Date": None} if fmt == "svg" else {"Software": None}
@@ -522,3 +539,180 @@ def save_figure(ws: Workspace, path: str | Path, **plot_kwargs: object) -> Path:
         raise ValueError(f"path must end in {suffixes}, got {str(path)!r}")
     target.write_bytes(figure_bytes(ws, fmt, **plot_kwargs))
     return target
+
+
+# -- tasks -----------------------------------------------------------------------
+def _task_lines(geometry: shapely.Geometry) -> list[npt.NDArray[np.float64]]:
+    return [np.asarray(g.coords) for g in shapely.get_parts(geometry) if not g.is_empty]
+
+
+def plot_task(report: TaskReport, ax: Axes) -> Axes:
+    """Draw a checked task over axes that show its workspace (:func:`plot_workspace`).
+
+    What lies in WF is drawn in :data:`~ftws.palette.TASK_COLORS` ``"inside"``
+    (black), what lies outside WF in ``"outside"`` (red): points, the
+    stretches of a path, the parts of an area. For a path, the point where
+    the arm stops following it after each failing lock interval
+    (:class:`~ftws.taskpaths.PathBreak`) is marked with a cross. The legend
+    gains the task's entries.
+
+    Parameters
+    ----------
+    report : TaskReport
+        ``ws.check_task(task)`` of the workspace the axes show.
+    ax : matplotlib Axes
+
+    Returns
+    -------
+    matplotlib Axes
+
+    Examples
+    --------
+    >>> from ftws import Task, compute
+    >>> ws = compute((1, 2, 1), [(-11, 11), (-100, 100), (-150, 150)])
+    >>> ax = plot_task(ws.check_task(Task(points=[(0.0, 2.1), (3.7, 1.3)])), plot_workspace(ws))
+    >>> [t.get_text() for t in ax.get_legend().get_texts()][-2:]
+    ['task: 1 point in WF', 'task: 1 point outside WF']
+    """
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch, PathPatch
+
+    task = report.task
+    inside, outside, broken = (TASK_COLORS[k] for k in ("inside", "outside", "break"))
+    out_part = report.outside_parts["WF"]
+    legend = ax.get_legend()
+    handles: list[Artist] = [] if legend is None else [h for h in legend.legend_handles if h]
+    if task.kind == "points":
+        bad = np.zeros(len(task.xy), dtype=bool)
+        bad[list(report.outside_indices["WF"])] = True
+        for mask, color, where in ((~bad, inside, "in"), (bad, outside, "outside")):
+            if not mask.any():
+                continue
+            ax.plot(
+                *task.xy[mask].T,
+                linestyle="none",
+                marker="o",
+                markersize=5,
+                markerfacecolor=color,
+                markeredgecolor="white",
+                markeredgewidth=0.6,
+                zorder=_Z_TASK_OUT if color == outside else _Z_TASK,
+            )
+            count = int(mask.sum())
+            handles.append(
+                Line2D(
+                    [],
+                    [],
+                    linestyle="none",
+                    marker="o",
+                    markersize=6,
+                    markerfacecolor=color,
+                    markeredgecolor="white",
+                    label=f"task: {count} point{'s' * (count != 1)} {where} WF",
+                )
+            )
+    elif task.kind == "path":
+        ax.plot(*task.xy.T, color=inside, linewidth=2.0, solid_capstyle="round", zorder=_Z_TASK)
+        handles.append(Line2D([], [], color=inside, linewidth=2.0, label="task path"))
+        for line in _task_lines(out_part):
+            ax.plot(
+                *line.T, color=outside, linewidth=3.0, solid_capstyle="round", zorder=_Z_TASK_OUT
+            )
+        if not out_part.is_empty:
+            handles.append(
+                Line2D(
+                    [],
+                    [],
+                    color=outside,
+                    linewidth=3.0,
+                    label=f"outside WF, length {out_part.length:.3g}",
+                )
+            )
+        breaks = [b for v in report.after_failure for b in v.breaks]
+        for b in breaks:
+            ax.plot(
+                [b.point[0]],
+                [b.point[1]],
+                linestyle="none",
+                marker="X",
+                markersize=11,
+                markerfacecolor=broken,
+                markeredgecolor="white",
+                zorder=_Z_TASK_BREAK,
+            )
+        for v in report.after_failure:
+            if v.breaks:
+                spans = ", ".join(
+                    "({:.0f}, {:.0f})°".format(*np.degrees(b.lock_range)) for b in v.breaks
+                )
+                handles.append(
+                    Line2D(
+                        [],
+                        [],
+                        linestyle="none",
+                        marker="X",
+                        markersize=9,
+                        markerfacecolor=broken,
+                        markeredgecolor="white",
+                        label=f"breaks after joint {v.joint} locks in {spans}",
+                    )
+                )
+    else:
+        path = _polygon_path(task.geometry)
+        if path is not None:
+            ax.add_patch(
+                PathPatch(
+                    path,
+                    facecolor=(*_rgb(inside), 0.12),
+                    edgecolor=inside,
+                    linewidth=1.6,
+                    zorder=_Z_TASK,
+                )
+            )
+        handles.append(
+            Patch(
+                facecolor=(*_rgb(inside), 0.12), edgecolor=inside, linewidth=1.6, label="task area"
+            )
+        )
+        out_path = _polygon_path(out_part)
+        if out_path is not None:
+            ax.add_patch(
+                PathPatch(
+                    out_path,
+                    facecolor=(*_rgb(outside), 0.55),
+                    edgecolor=outside,
+                    linewidth=1.0,
+                    zorder=_Z_TASK_OUT,
+                )
+            )
+            handles.append(
+                Patch(
+                    facecolor=(*_rgb(outside), 0.55),
+                    edgecolor=outside,
+                    label=f"outside WF, area {out_part.area:.3g}",
+                )
+            )
+    _legend(ax, handles)
+    return ax
+
+
+def task_figure_bytes(ws: Workspace, report: TaskReport, fmt: str = "png") -> bytes:
+    """Render the regions with a checked task over them (:func:`plot_task`) as PNG or SVG bytes.
+
+    Examples
+    --------
+    >>> from ftws import Task, compute
+    >>> ws = compute((1, 2, 1), [(-11, 11), (-100, 100), (-150, 150)])
+    >>> task_figure_bytes(ws, ws.check_task(Task(path=[(0.0, 2.1), (0.3, 2.4)])))[1:4]
+    b'PNG'
+    """
+    if fmt not in FIGURE_FORMATS:
+        valid = ", ".join(repr(f) for f in FIGURE_FORMATS)
+        raise ValueError(f"fmt must be one of {valid}, got {fmt!r}")
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=_FIGSIZE)
+    ax = fig.add_subplot()
+    plot_workspace(ws, ax)
+    plot_task(report, ax)
+    return _render(fig, fmt)

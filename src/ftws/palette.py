@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from .names import REGION_NAMES
 
-__all__ = ["CANDIDATE_COLOR", "REGION_COLORS", "REGION_LABELS", "WF_COLOR"]
+__all__ = ["CANDIDATE_COLOR", "REGION_COLORS", "REGION_LABELS", "TASK_COLORS", "WF_COLOR"]
 
 #: Fill and line colour of each region.
 REGION_COLORS: dict[str, str] = {
@@ -30,6 +30,12 @@ REGION_LABELS: dict[str, str] = {
     "W2": "W2 (joint 2 fails)",
     "W3": "W3 (joint 3 fails)",
     "WF": "WF (failure-tolerant)",
+}
+#: A task drawn over the regions: what lies in WF, what lies outside WF, where a path breaks.
+TASK_COLORS: dict[str, str] = {
+    "inside": "#000000",
+    "outside": "#C00000",
+    "break": "#C00000",
 }
 
 assert tuple(REGION_COLORS) == REGION_NAMES == tuple(REGION_LABELS)

@@ -517,8 +517,12 @@ class TaskReport(_Picklable):
             "after_failure": [_verdict_summary(v) for v in self.after_failure],
         }
 
-    def describe(self) -> str:
-        """A few lines for a person: the verdict, the margin, what is outside and why."""
+    def describe(self, *, outside: bool = True) -> str:
+        """A few lines for a person: the verdict, the margin, what is outside and why.
+
+        ``outside=False`` leaves out the lines of what lies outside each
+        region (for a caller that tabulates them, as ``ftws task check`` does).
+        """
         task = self.task
         noun = "points" if task.kind == "points" else "vertices"
         head = f"Task: {task.kind}, {len(task.vertices)} {noun}"
@@ -540,7 +544,7 @@ class TaskReport(_Picklable):
                 extra = f", {part.length:.4g} of the path's length"
             elif task.kind == "area" and part.area > 0:
                 extra = f", area {part.area:.4g}"
-            if count or extra:
+            if outside and (count or extra):
                 what = noun if count != 1 else noun[:-1] if task.kind == "points" else "vertex"
                 lines.append(f"  outside {name}: {count} {what}{extra}")
         for r in self.reasons:

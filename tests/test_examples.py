@@ -130,3 +130,17 @@ def test_tolerance_map_example(tmp_path: Path, capsys: pytest.CaptureFixture[str
     assert areas["WF"] < out["expected_area"] < areas["W0"]
     assert out["weights"][0] > out["weights"][1] > out["weights"][2]  # base joint fails most
     assert "expected surviving area" in capsys.readouterr().out
+
+
+def test_design_for_a_task_example(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    module = _load("06_design_for_a_task")
+    assert module.__doc__.splitlines()[0].startswith("Design for a task")
+    out = module.main(tmp_path, maxiter=3, popsize=4, polish_evals=20)  # a small search
+    assert (tmp_path / "design_for_a_task.png").read_bytes().startswith(PNG_SIGNATURE)
+    # The largest WF misses the path; both designs hold it, the second with a larger WF.
+    assert not out["before"]["ok"] and out["before"]["margin"] < 0
+    margin, area = out["margin"], out["area"]
+    assert margin["success"] and margin["task_report"]["ok"] and margin["score"] > 0
+    assert area["success"] and area["task_report"]["ok"]
+    assert area["area"] >= margin["area"]  # warm-started from the margin design
+    assert "design_for_task(objective='area'): the path lies in WF" in capsys.readouterr().out

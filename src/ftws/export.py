@@ -576,7 +576,9 @@ def plot_task(report: TaskReport, ax: Axes) -> Axes:
     """
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch, PathPatch
+    from matplotlib.patheffects import withStroke
 
+    halo = [withStroke(linewidth=4.5, foreground="white")]  # visible on WF's dark edge too
     task = report.task
     inside, outside, broken = (TASK_COLORS[k] for k in ("inside", "outside", "break"))
     out_part = report.outside_parts["WF"]
@@ -612,7 +614,14 @@ def plot_task(report: TaskReport, ax: Axes) -> Axes:
                 )
             )
     elif task.kind == "path":
-        ax.plot(*task.xy.T, color=inside, linewidth=2.0, solid_capstyle="round", zorder=_Z_TASK)
+        ax.plot(
+            *task.xy.T,
+            color=inside,
+            linewidth=2.0,
+            solid_capstyle="round",
+            zorder=_Z_TASK,
+            path_effects=halo,
+        )
         handles.append(Line2D([], [], color=inside, linewidth=2.0, label="task path"))
         for line in _task_lines(out_part):
             ax.plot(

@@ -4,8 +4,10 @@
 seeding, warm starts, polish and progress) with a :class:`TaskObjective` on
 the seam of :mod:`ftws.objectives`. A design is *acceptable* when the task
 is failure tolerant there (:attr:`ftws.TaskReport.ok`: the task lies in WF,
-and a path can still be followed after every failure of F); among those the
-search maximises
+and a path can still be followed after every failure of F; a path or an
+area, tested against WF's polygon, with its margin beyond the margin's
+error bound, so that the chord error hides nothing); among those the search
+maximises
 
 * ``"margin"``: the task's signed margin in WF (how far its closest point is
   from WF's boundary), or
@@ -279,10 +281,16 @@ def _broken_share(verdicts: Sequence[PathVerdict], ws: Workspace) -> float:
 class TaskObjective:
     """Keep a task failure tolerant; maximise its margin (``"margin"``) or WF's area (``"area"``).
 
+    A design is acceptable when :func:`ftws.check_task` finds the task
+    failure tolerant there and, for a path or an area (tested against WF's
+    polygon), its margin exceeds the margin's error bound, so that the
+    polygon's chord error cannot hide a part outside the exact WF.
+
     The merit the search maximises (see the module docstring): the score for
-    an acceptable design; ``-broken * chord`` for a path inside WF that
-    breaks after a failure (``broken``: the share of lock angles at which it
-    does); and ``scale * (coverage - 1) + margin - chord`` for a task partly
+    an acceptable design; ``-broken * chord - short`` for a task inside WF
+    that is not acceptable (``broken``: the share of lock angles after which
+    a path breaks; ``short``: how far the margin falls short of its error
+    bound); and ``scale * (coverage - 1) + margin - chord`` for a task partly
     outside WF (the margin clipped at ``-2 scale``): more of the task inside
     first, then less sticking out. A design the engine fails on gets
     ``-4 scale``, below all of these.
@@ -333,14 +341,17 @@ class TaskObjective:
         broken = 0.0
         if fit.inside and self.task.kind == "path":
             broken = _broken_share(path_after_failure(ws.robot, self.task.xy), ws)
-        ok = fit.inside and broken == 0.0
+        # Points are tested exactly; a path or an area against WF's polygon, so it
+        # counts only when inside by more than the margin's error bound.
+        short = 0.0 if self.task.kind == "points" else max(fit.margin_error - fit.margin, 0.0)
+        ok = fit.inside and broken == 0.0 and short == 0.0
         area = ws.area(FAILURE_TOLERANT)
         score = fit.margin if self.name == "margin" else area
         chord = float(ws.max_error)
         if ok:
             merit = score
-        elif fit.inside:  # a path in WF that breaks after a failure: just below acceptable
-            merit = -broken * chord
+        elif fit.inside:  # just below acceptable: a path that breaks, or too close to call
+            merit = -broken * chord - short
         else:
             sticks_out = max(fit.margin, -2.0 * self.scale)  # -inf for an empty WF
             merit = self.scale * (fit.coverage - 1.0) + sticks_out - chord
@@ -457,7 +468,8 @@ def design_for_task(
     A user-facing edge: angles in and out are in **degrees**. The search is
     :func:`ftws.optimize` with a :class:`TaskObjective` (see the module
     docstring): acceptable designs are those where ``check_task(ws,
-    task).ok``; among them it maximises the task's margin in WF
+    task).ok`` (for a path or an area, with the margin beyond its error
+    bound); among them it maximises the task's margin in WF
     (``objective="margin"``) or WF's area (``"area"``).
 
     Parameters

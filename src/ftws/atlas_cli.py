@@ -28,6 +28,7 @@ from typing import TextIO
 
 from .atlas import Atlas, AtlasCell, atlas, atlas_figure
 from .atlas_run import DEFAULT_CONNECT_TIMEOUT
+from .cli_common import physical_from_tokens
 from .optimizer import DEFAULT_MAXITER, DEFAULT_POLISH_EVALS, DEFAULT_POPSIZE
 
 __all__ = ["AtlasProgressBar", "add_atlas_arguments", "format_duration", "run_atlas"]
@@ -270,8 +271,6 @@ def _figure_bytes(result: Atlas, fmt: str) -> bytes:
 
 def run_atlas(args: argparse.Namespace) -> int:
     """Run ``ftws atlas`` with parsed arguments; return the exit status."""
-    from .cli import physical_from_tokens  # ftws.cli imports this module
-
     if args.n < 1:
         raise ValueError(f"--n must be an integer >= 1, got {args.n}")
     physical = physical_from_tokens(args.physical)

@@ -172,3 +172,17 @@ def test_make_objective_passes_an_objective_through() -> None:
     assert make_objective(goal, (1, 2, 3)) is goal
     with pytest.raises(ValueError, match="go with objective='expected'"):
         make_objective(goal, (1, 2, 3), failure_probability=P)
+
+
+def test_results_stay_hashable_and_comparable() -> None:
+    r = ftws.optimize(
+        PAPER_LINKS,
+        fixed={1: (-11, 11), 2: (-100, 100)},
+        maxiter=0,
+        popsize=2,
+        polish_evals=0,
+        objective="expected",
+        failure_probability=P,
+    )
+    hash(r)  # the record (a dict) is left out of hashing and comparison
+    assert r == r and r.record["expected"] == r.score

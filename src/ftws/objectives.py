@@ -70,7 +70,7 @@ class Evaluation:
     acceptable: bool
     merit: float
     fallback: tuple[float, ...]
-    record: Mapping[str, float] = field(default_factory=dict)
+    record: Mapping[str, float] = field(default_factory=dict, compare=False)
 
 
 @runtime_checkable

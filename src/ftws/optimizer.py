@@ -125,7 +125,7 @@ class OptimizeResult:
     engine_messages: tuple[str, ...] = ()
     objective: str = "WF"
     score: float = math.nan
-    record: Mapping[str, float] = field(default_factory=dict)
+    record: Mapping[str, float] = field(default_factory=dict, compare=False)
 
     @property
     def links(self) -> tuple[float, float, float]:

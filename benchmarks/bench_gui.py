@@ -9,6 +9,11 @@ inside ``atomic()``). Events arrive at ``--rate`` per second for
 between 150 and 60 degrees (the engine then recomputes W0, W3 and WF only);
 ``--drag link`` sweeps the length of link 2 between 1.5 and 2.5 (every region
 changes); ``--drag both`` (or ``--links``) sends one event of each per tick.
+``--physical`` runs the same drags on two designs with physical limits
+instead of the paper's Fig. 1: a planar arm on a Kinova Gen3's joints 2/4/6
+(issue 10) and the paper's robot with B = +-170 deg on every joint; the A3
+half-width then sweeps from min(150, B3's half-width) down to 40 % of that,
+and link 2 by +-25 % about its length.
 
 Latency is measured per pushed update, from the arrival of the oldest event it
 answers (dropped events are answered by the next computation) to the end of
@@ -19,7 +24,7 @@ other processes on the machine lengthen every figure. The fill meshes use
 ``mapbox-earcut`` when it is importable (about 3 ms less per A3 update).
 
 Run: ``.venv/bin/python benchmarks/bench_gui.py [--drag a3|link|both] [--rate 50]
-[--seconds 10] [--stub | --stub-only]``
+[--seconds 10] [--stub | --stub-only] [--physical]``
 """
 
 from __future__ import annotations
@@ -44,17 +49,36 @@ def _free_port() -> int:
         return int(s.getsockname()[1])
 
 
-def _drag_values(rate: float, seconds: float) -> np.ndarray:
-    """A3 half-widths of a back-and-forth drag: 150 -> 60 -> 150 every 4 s."""
+#: The designs of ``--physical`` (issue 10), by name.
+PHYSICAL_DESIGNS = {
+    "Kinova Gen3 joints 2/4/6": gs.Design.from_values(
+        (0.4454, 0.3143, 0.2553),
+        [(-33.11, 33.11), (-68.11, 36.98), (-102.29, 107.04)],
+        [(-128.9, 128.9), (-147.8, 147.8), (-120.3, 120.3)],
+    ),
+    "paper robot, B = +-170": gs.Design.from_values(
+        (1.0, 2.0, 1.0), [(-11, 11), (-100, 100), (-150, 150)], [(-170, 170)] * 3
+    ),
+}
+
+
+def _a3_top(design: gs.Design) -> float:
+    """Widest A3 half-width of the drag: 150 deg, or less inside B3."""
+    b3 = design.physical[2]
+    return 150.0 if b3 is None else min(150.0, 0.5 * (b3[1] - b3[0]))
+
+
+def _drag_values(rate: float, seconds: float, top: float = 150.0) -> np.ndarray:
+    """A3 half-widths of a back-and-forth drag: top -> 0.4 top -> top every 4 s (150 -> 60)."""
     t = np.arange(int(rate * seconds)) / rate
     phase = (t / 4.0) % 1.0
     tri = 1.0 - np.abs(2.0 * phase - 1.0)  # 0 -> 1 -> 0
-    return np.round(150.0 - 90.0 * tri, 1)
+    return np.round(top - 0.6 * top * tri, 1)
 
 
-def _link_value(k: int, rate: float) -> float:
-    """Length of link 2 at event ``k``: 2 + 0.5 sin(t), rounded to the slider's 0.01 step."""
-    return round(2.0 + 0.5 * float(np.sin(k / rate)), 2)
+def _link_value(k: int, rate: float, base: float = 2.0) -> float:
+    """Length of link 2 at event ``k``: base (1 + 0.25 sin t), rounded to the 0.01 step."""
+    return round(base * (1.0 + 0.25 * float(np.sin(k / rate))), 2)
 
 
 def _run_events(submit, values: np.ndarray, rate: float) -> float:
@@ -76,13 +100,15 @@ def _expected_final(design: gs.Design, drag: str, values: np.ndarray, rate: floa
     """The design the last event of the drag asks for."""
     k = len(values) - 1
     if drag in ("link", "both"):
-        design = gs.with_link(design, 2, _link_value(k, rate))
+        design = gs.with_link(design, 2, _link_value(k, rate, design.links[1]))
     if drag in ("a3", "both"):
         design = gs.with_artificial(design, 3, (-values[k], values[k]))
     return gs.clamp_design(design)[0]
 
 
-def bench_viser(rate: float, seconds: float, drag: str) -> gs.WorkerStats:
+def bench_viser(
+    rate: float, seconds: float, drag: str, design: gs.Design, label: str
+) -> gs.WorkerStats:
     import viser
 
     from ftws.app import Session
@@ -97,14 +123,17 @@ def bench_viser(rate: float, seconds: float, drag: str) -> gs.WorkerStats:
             self.frames.append((frame.engine_s, frame.compute_s))
 
     server = viser.ViserServer(host="127.0.0.1", port=_free_port(), verbose=False)
-    design = gs.PRESETS["Fig. 1"]
+    top = _a3_top(design)
+    base = design.links[1]
     TimedSession.frames = []
     session = TimedSession(server, design)
     try:
         assert session.worker.wait_idle(30.0)
-        for half in (140.0, 120.0, 100.0, 150.0):  # warm up (imports, caches)
-            session.set_artificial(3, (-half, half))
+        for frac in (14 / 15, 0.8, 2 / 3, 1.0):  # warm up (imports, caches)
+            session.set_artificial(3, (-frac * top, frac * top))
             session.worker.wait_idle(30.0)
+        session.set_artificial(3, design.artificial[2])  # back to the design's A3
+        session.worker.wait_idle(30.0)
         session.worker.reset_stats()
         session.frames.clear()
         nodes0, builds0, hits0 = (
@@ -115,11 +144,11 @@ def bench_viser(rate: float, seconds: float, drag: str) -> gs.WorkerStats:
 
         def submit(k: int, half: float) -> None:
             if drag in ("link", "both"):
-                session.set_link(2, _link_value(k, rate))
+                session.set_link(2, _link_value(k, rate, base))
             if drag in ("a3", "both"):
                 session.set_artificial(3, (-half, half))
 
-        values = _drag_values(rate, seconds)
+        values = _drag_values(rate, seconds, top)
         load = os.getloadavg()[0]
         cpu0 = time.process_time()
         late = _run_events(submit, values, rate)
@@ -130,7 +159,9 @@ def bench_viser(rate: float, seconds: float, drag: str) -> gs.WorkerStats:
         stats = session.stats
         final = session.frame.design if session.frame is not None else None
         assert final == _expected_final(design, drag, values, rate), final
-        print(f"viser server (no browser), {drag} drag, {len(values)} ticks at {rate:g}/s:")
+        print(
+            f"viser server (no browser), {label}, {drag} drag, {len(values)} ticks at {rate:g}/s:"
+        )
         _report(stats, settle, late, load, cpu, session.frames)
         n = max(1, stats.computations)
         print(
@@ -144,7 +175,9 @@ def bench_viser(rate: float, seconds: float, drag: str) -> gs.WorkerStats:
         server.stop()
 
 
-def bench_stub(rate: float, seconds: float, drag: str) -> gs.WorkerStats:
+def bench_stub(
+    rate: float, seconds: float, drag: str, design: gs.Design, label: str
+) -> gs.WorkerStats:
     published: list[gs.Frame] = []
     errors: list[str] = []
     cache = gs.LayerCache()  # as a Session has
@@ -153,10 +186,12 @@ def bench_stub(rate: float, seconds: float, drag: str) -> gs.WorkerStats:
         published.append,
         on_error=lambda r, m: errors.append(m),
     )
-    design = gs.PRESETS["Fig. 1"]
+    top = _a3_top(design)
+    base = design.links[1]
     try:
-        for half in (140.0, 120.0, 100.0, 150.0):  # warm up, as in bench_viser
-            request = gs.UpdateRequest(gs.with_artificial(design, 3, (-half, half)), **_HIDDEN)
+        for frac in (14 / 15, 0.8, 2 / 3, 1.0):  # warm up, as in bench_viser
+            d = gs.clamp_design(gs.with_artificial(design, 3, (-frac * top, frac * top)))[0]
+            request = gs.UpdateRequest(d, **_HIDDEN)
             worker.submit(request)
             worker.wait_idle(30.0)
         worker.reset_stats()
@@ -166,7 +201,7 @@ def bench_stub(rate: float, seconds: float, drag: str) -> gs.WorkerStats:
         def submit(k: int, half: float) -> None:
             d = state["design"]
             if drag in ("link", "both"):
-                d = gs.clamp_design(gs.with_link(d, 2, _link_value(k, rate)))[0]
+                d = gs.clamp_design(gs.with_link(d, 2, _link_value(k, rate, base)))[0]
                 state["design"] = d
                 worker.submit(gs.UpdateRequest(d, **_HIDDEN))
             if drag in ("a3", "both"):
@@ -174,7 +209,7 @@ def bench_stub(rate: float, seconds: float, drag: str) -> gs.WorkerStats:
                 state["design"] = d
                 worker.submit(gs.UpdateRequest(d, **_HIDDEN))
 
-        values = _drag_values(rate, seconds)
+        values = _drag_values(rate, seconds, top)
         load = os.getloadavg()[0]
         cpu0 = time.process_time()
         late = _run_events(submit, values, rate)
@@ -184,7 +219,7 @@ def bench_stub(rate: float, seconds: float, drag: str) -> gs.WorkerStats:
         cpu = time.process_time() - cpu0
         assert not errors, errors
         assert published[-1].design == _expected_final(design, drag, values, rate)
-        print(f"worker + stub sink, {drag} drag, {len(values)} ticks at {rate:g}/s:")
+        print(f"worker + stub sink, {label}, {drag} drag, {len(values)} ticks at {rate:g}/s:")
         stats = worker.stats
         frames = [(f.engine_s, f.compute_s) for f in published]
         _report(stats, settle, late, load, cpu, frames)
@@ -249,12 +284,19 @@ def main() -> None:
     parser.add_argument("--links", action="store_true", help="same as --drag both")
     parser.add_argument("--stub", action="store_true", help="also run with a stub sink")
     parser.add_argument("--stub-only", action="store_true", help="only run with a stub sink")
+    parser.add_argument(
+        "--physical",
+        action="store_true",
+        help="drag the Kinova-joint arm and the paper robot with B = +-170 instead of Fig. 1",
+    )
     args = parser.parse_args()
     drag = "both" if args.links else args.drag
-    if not args.stub_only:
-        bench_viser(args.rate, args.seconds, drag)
-    if args.stub or args.stub_only:
-        bench_stub(args.rate, args.seconds, drag)
+    designs = PHYSICAL_DESIGNS if args.physical else {"paper Fig. 1": gs.PRESETS["Fig. 1"]}
+    for label, design in designs.items():
+        if not args.stub_only:
+            bench_viser(args.rate, args.seconds, drag, design, label)
+        if args.stub or args.stub_only:
+            bench_stub(args.rate, args.seconds, drag, design, label)
 
 
 if __name__ == "__main__":

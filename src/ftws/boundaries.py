@@ -521,39 +521,54 @@ def _param_runs(
     fam: str,
     samples: int = RUN_SAMPLES,
 ) -> list[Curve | None]:
-    """Split ``[t0, t1]`` into runs where ``func`` is finite, ends refined by bisection."""
+    """Split ``[t0, t1]`` into runs where ``func`` is finite, ends refined by bisection.
+
+    All run ends are refined together (:func:`_bisect_valid`), one call of
+    ``func`` per bisection step.
+    """
     lengths = (float(links[0]), float(links[1]), float(links[2]))
     forward = functools.partial(forward_kinematics, lengths)
     scale = float(sum(lengths))
     ts = np.linspace(t0, t1, samples)
     valid = np.all(np.isfinite(func(ts)), axis=-1)
+    if not valid.any():
+        return []
+    # Runs of valid samples: starts where valid begins, stops where it ends.
+    edge = np.diff(valid.astype(np.int8))
+    starts = np.flatnonzero(edge == 1) + 1
+    stops = np.flatnonzero(edge == -1)
+    if valid[0]:
+        starts = np.concatenate([[0], starts])
+    if valid[-1]:
+        stops = np.concatenate([stops, [samples - 1]])
+    # Ends inside the range are refined: from the valid sample toward its invalid neighbour.
+    inner_lo = starts > 0
+    inner_hi = stops < samples - 1
+    good = np.concatenate([ts[starts[inner_lo]], ts[stops[inner_hi]]])
+    bad = np.concatenate([ts[starts[inner_lo] - 1], ts[stops[inner_hi] + 1]])
+    refined = _bisect_valid(func, good, bad)
+    lo_all = ts[starts].copy()
+    hi_all = ts[stops].copy()
+    n_lo = int(inner_lo.sum())
+    lo_all[inner_lo] = refined[:n_lo]
+    hi_all[inner_hi] = refined[n_lo:]
     out: list[Curve | None] = []
-    k = 0
-    while k < samples:
-        if not valid[k]:
-            k += 1
-            continue
-        start = k
-        while k + 1 < samples and valid[k + 1]:
-            k += 1
-        stop = k
-        lo = ts[start] if start == 0 else _bisect_valid(func, ts[start], ts[start - 1])
-        hi = ts[stop] if stop == samples - 1 else _bisect_valid(func, ts[stop], ts[stop + 1])
+    for lo, hi in zip(lo_all.tolist(), hi_all.tolist()):
         if hi - lo > MERGE_TOL:
             out.append(
-                ParamCurve(
-                    func=func, forward=forward, scale=scale, t0=float(lo), t1=float(hi), family=fam
-                )
+                ParamCurve(func=func, forward=forward, scale=scale, t0=lo, t1=hi, family=fam)
             )
-        k += 1
     return out
 
 
-def _bisect_valid(func: Callable[[Array], Array], good: float, bad: float) -> float:
+def _bisect_valid(func: Callable[[Array], Array], good: Array, bad: Array) -> Array:
+    """Bisect each bracket ``[good, bad]`` toward where ``func`` stops being finite (batched)."""
+    good, bad = np.array(good, dtype=float), np.array(bad, dtype=float)
+    if len(good) == 0:
+        return good
     for _ in range(VALID_BISECT_STEPS):
         mid = 0.5 * (good + bad)
-        if np.all(np.isfinite(func(np.array([mid])))):
-            good = mid
-        else:
-            bad = mid
+        ok = np.all(np.isfinite(func(mid)), axis=-1)
+        good = np.where(ok, mid, good)
+        bad = np.where(ok, bad, mid)
     return good

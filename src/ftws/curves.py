@@ -122,6 +122,10 @@ class Arc:
         t = np.asarray(t, dtype=float)
         return self.radius * np.stack([-np.sin(t), np.cos(t)], axis=-1)
 
+    def point_and_tangent(self, t: Array) -> tuple[Array, Array]:
+        """:meth:`point` and :meth:`tangent` at parameters ``t``."""
+        return self.point(t), self.tangent(t)
+
     def joints(self, t: npt.ArrayLike) -> Array:
         """Configurations (radians) that map to ``point(t)``, shape ``t.shape + (n_joints,)``."""
         t = np.asarray(t, dtype=float)
@@ -188,6 +192,16 @@ class ParamCurve:
         tb = np.clip(t + h, self.t0, self.t1)
         d = (tb - ta)[..., None]
         return (self.point(tb) - self.point(ta)) / np.where(d > 0, d, 1.0)
+
+    def point_and_tangent(self, t: Array) -> tuple[Array, Array]:
+        """:meth:`point` and :meth:`tangent` (the same values) from one evaluation of ``func``."""
+        h = TANGENT_STEP * max(1.0, self.t1 - self.t0)
+        ta = np.clip(t - h, self.t0, self.t1)
+        tb = np.clip(t + h, self.t0, self.t1)
+        n = len(t)
+        p = self.point(np.concatenate([t, ta, tb]))
+        d = (tb - ta)[..., None]
+        return p[:n], (p[2 * n :] - p[n : 2 * n]) / np.where(d > 0, d, 1.0)
 
     def green(self, ta: float, tb: float) -> float:
         """``1/2 * integral (x dy - y dx)`` from ``ta`` to ``tb``.

@@ -207,11 +207,13 @@ def _refine_meeting(
     """
     s, t = s.astype(float).copy(), t.astype(float).copy()
     lam = np.full(len(s), LM_DAMPING_START)
-    scale2 = float(np.ptp(np.concatenate([a.point(s), b.point(t)]), axis=0).max() + 1.0) ** 2
-    g = a.point(s) - b.point(t)
+    pa, ja = a.point_and_tangent(s)
+    pb, jb = b.point_and_tangent(t)
+    jb = -jb
+    scale2 = float(np.ptp(np.concatenate([pa, pb]), axis=0).max() + 1.0) ** 2
+    g = pa - pb
     err = np.einsum("ij,ij->i", g, g)
     for _ in range(iters):
-        ja, jb = a.tangent(s), -b.tangent(t)
         a11 = np.einsum("ij,ij->i", ja, ja)
         a22 = np.einsum("ij,ij->i", jb, jb)
         a12 = np.einsum("ij,ij->i", ja, jb)
@@ -225,11 +227,17 @@ def _refine_meeting(
         dt = -(d11 * r2 - a12 * r1) / det
         ns = np.clip(s + ds, a.t0, a.t1)
         nt = np.clip(t + dt, b.t0, b.t1)
-        ng = a.point(ns) - b.point(nt)
+        # Points and tangents at the new parameters in one evaluation per curve:
+        # the tangents serve the next step wherever the new point is accepted.
+        pa, nja = a.point_and_tangent(ns)
+        pb, njb = b.point_and_tangent(nt)
+        ng = pa - pb
         nerr = np.einsum("ij,ij->i", ng, ng)
         better = nerr < err
         s = np.where(better, ns, s)
         t = np.where(better, nt, t)
+        ja = np.where(better[:, None], nja, ja)
+        jb = np.where(better[:, None], -njb, jb)
         g = np.where(better[:, None], ng, g)
         err = np.where(better, nerr, err)
         lam = np.where(better, lam * 0.3, lam * 10.0)

@@ -45,6 +45,9 @@ from .tolerances import (
     ROOT_PARAM_TOL,
     SELF_COARSE_ERROR,
     SELF_PARAM_GAP,
+    STALL_GAIN,
+    STALL_GAP2,
+    STALL_STEPS,
     TANGENT_TOL,
     TINY,
     TOUCH_SEARCH_ITERS,
@@ -213,6 +216,7 @@ def _refine_meeting(
     scale2 = float(np.ptp(np.concatenate([pa, pb]), axis=0).max() + 1.0) ** 2
     g = pa - pb
     err = np.einsum("ij,ij->i", g, g)
+    history = [err]
     for _ in range(iters):
         a11 = np.einsum("ij,ij->i", ja, ja)
         a22 = np.einsum("ij,ij->i", jb, jb)
@@ -241,8 +245,17 @@ def _refine_meeting(
         g = np.where(better[:, None], ng, g)
         err = np.where(better, nerr, err)
         lam = np.where(better, lam * 0.3, lam * 10.0)
+        # A start far from a meeting (gap above 1e-7 of the scale, 100 times what a
+        # meeting may keep) that gained less than 1e-4 of its squared gap in the last
+        # STALL_STEPS steps would need thousands more to meet: it has stalled
+        # (typically pinned at a curve's end beside the other curve).
+        history.append(err)
+        stalled = np.zeros(len(s), dtype=bool)
+        if len(history) > STALL_STEPS:
+            old = history[-1 - STALL_STEPS]
+            stalled = (err > STALL_GAP2 * scale2) & (err > (1.0 - STALL_GAIN) * old)
         # Stop once every start has met (gap ~ 1e-14) or stalled far from a meeting.
-        if np.all((err < REFINED_GAP2 * scale2) | (lam > LM_DAMPING_STALL)):
+        if np.all((err < REFINED_GAP2 * scale2) | (lam > LM_DAMPING_STALL) | stalled):
             break
     return s, t
 

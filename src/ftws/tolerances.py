@@ -77,6 +77,8 @@ __all__ = [
     "REFINED_GAP2",
     "LM_DAMPING_START",
     "LM_DAMPING_STALL",
+    "STALL_GAP2",
+    "STALL_GAIN",
     "TINY",
     "EPS_FRACTION",
     "COS_SLACK",
@@ -100,6 +102,7 @@ __all__ = [
     "RUN_SAMPLES",
     "VALID_BISECT_STEPS",
     "REFINE_MEETING_ITERS",
+    "STALL_STEPS",
     "ROOT_ITERS",
     "TOUCH_SEARCH_ITERS",
     "CURVE_START_SAMPLES",
@@ -226,6 +229,10 @@ REFINED_GAP2 = 1e-24
 LM_DAMPING_START = 1e-6
 #: A meeting refinement whose damping grows past this has stalled (no meeting there).
 LM_DAMPING_STALL = 1e4
+#: A meeting refinement whose squared gap stays above this (relative to the squared extent) ...
+STALL_GAP2 = 1e-14
+#: ... and shrank by less than this fraction over STALL_STEPS steps has stalled (no meeting).
+STALL_GAIN = 1e-4
 #: Guard against division by zero in the meeting refinement.
 TINY = 1e-300
 #: The side-test offset never exceeds this fraction of the distance to the nearest other curve.
@@ -273,6 +280,8 @@ RUN_SAMPLES = 181
 VALID_BISECT_STEPS = 60
 #: Levenberg-Marquardt iterations of a meeting refinement.
 REFINE_MEETING_ITERS = 60
+#: Steps over which a meeting refinement's progress is judged (see STALL_GAIN).
+STALL_STEPS = 4
 #: Iterations of the bracketed (Illinois) root search.
 ROOT_ITERS = 40
 #: Golden-section steps of a tangency search.

@@ -212,8 +212,7 @@ class ParamCurve:
         triangle, as Simpson's rule). The chords alone are already within
         ``GREEN_CHORD_ERROR * scale * length`` of the exact value.
         """
-        ts = self.samples(ta, tb, GREEN_CHORD_ERROR * self.scale)
-        p = self.point(ts)
+        ts, p = self.sampled_points(ta, tb, GREEN_CHORD_ERROR * self.scale)
         pm = self.point(0.5 * (ts[:-1] + ts[1:]))
         p0, p1 = p[:-1], p[1:]
         chords = 0.5 * (p0[:, 0] * p1[:, 1] - p0[:, 1] * p1[:, 0])
@@ -228,17 +227,30 @@ class ParamCurve:
         """Samples of the whole curve and their points, within ``max_error`` (cached)."""
         key = f"coarse:{max_error!r}:{self.t0!r}:{self.t1!r}"
         if key not in self._cache:
-            ts = self.samples(self.t0, self.t1, max_error)
-            self._cache[key] = np.stack([ts, *self.point(ts).T], axis=1)
+            ts, pts = self.sampled_points(self.t0, self.t1, max_error)
+            self._cache[key] = np.concatenate([ts[:, None], pts], axis=1)
         data = self._cache[key]
         return data[:, 0], data[:, 1:]
 
     def samples(self, ta: float, tb: float, max_error: float) -> Array:
         """Parameters from ``ta`` to ``tb``, refined until chords deviate at most ``max_error``."""
+        return self.sampled_points(ta, tb, max_error)[0]
+
+    def sampled_points(self, ta: float, tb: float, max_error: float) -> tuple[Array, Array]:
+        """:meth:`samples` and the points there, shape (M,) and (M, 2).
+
+        Each round halves the chords that deviate too much; only the new
+        chords are tested again (the others keep their verdict), so every
+        parameter is evaluated once.
+        """
         ts = np.linspace(ta, tb, CURVE_START_SAMPLES)
+        pts = self.point(ts)
+        # Chords still to test: their start indices into ts.
+        todo = np.arange(len(ts) - 1)
         for _ in range(CURVE_REFINE_ROUNDS):
-            mid = 0.5 * (ts[:-1] + ts[1:])
-            p0, p1, pm = self.point(ts[:-1]), self.point(ts[1:]), self.point(mid)
+            mid = 0.5 * (ts[todo] + ts[todo + 1])
+            pm = self.point(mid)
+            p0, p1 = pts[todo], pts[todo + 1]
             chord = p1 - p0
             length = np.hypot(chord[:, 0], chord[:, 1])
             rel = pm - p0
@@ -247,11 +259,18 @@ class ParamCurve:
             )
             # A chord much shorter than its mid-point offset is a cusp-like end: refine it too.
             dev = np.maximum(dev, np.where(length > 0, 0.0, np.hypot(rel[:, 0], rel[:, 1])))
-            bad = (dev > max_error) & (np.diff(ts) > MIN_PARAM_GAP)
+            bad = (dev > max_error) & ((ts[todo + 1] - ts[todo]) > MIN_PARAM_GAP)
             if not bad.any() or len(ts) > CURVE_MAX_SAMPLES:
                 break
-            ts = np.sort(np.concatenate([ts, mid[bad]]))
-        return ts
+            # Insert the bad chords' mid-points after their starts; the two halves
+            # of each are the chords to test next.
+            at = todo[bad] + 1
+            ts = np.insert(ts, at, mid[bad])
+            pts = np.insert(pts, at, pm[bad], axis=0)
+            new = at + np.arange(len(at))  # positions of the inserted points
+            todo = np.concatenate([new - 1, new])
+            todo.sort()
+        return ts, pts
 
 
 Curve = Arc | ParamCurve
@@ -280,6 +299,8 @@ class Piece:
 
     def polyline(self, max_error: float) -> Array:
         """Points along the piece, shape (M, 2), at most ``max_error`` from the curve."""
+        if isinstance(self.curve, ParamCurve):
+            return self.curve.sampled_points(self.ta, self.tb, max_error)[1]
         return self.curve.point(self.curve.samples(self.ta, self.tb, max_error))
 
     def green(self) -> float:

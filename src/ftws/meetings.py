@@ -260,36 +260,81 @@ def _refine_meeting(
     return s, t
 
 
-def _illinois(
+def _roots_and_minima(
     g: Callable[[Array, IntArray], Array],
-    idx: IntArray,
-    lo: Array,
-    hi: Array,
-    glo: Array,
-    ghi: Array,
-) -> Array:
-    """Roots of ``g(t, idx)`` bracketed by ``[lo, hi]`` (Illinois false position, batched)."""
-    lo, hi, glo, ghi = lo.copy(), hi.copy(), glo.copy(), ghi.copy()
-    side = np.zeros(len(lo), dtype=int)
-    for _ in range(ROOT_ITERS):
+    brackets: Sequence[tuple[Array, Array, Array, Array, IntArray]],
+    lo_min: Array,
+    hi_min: Array,
+    idx_min: IntArray,
+    tol: float,
+) -> tuple[tuple[Array, IntArray] | None, tuple[Array, IntArray] | None]:
+    """Roots of ``g(t, idx)`` in sign-change brackets and its near-zero local minima, together.
+
+    The roots by Illinois false position (up to ROOT_ITERS steps, each bracket
+    frozen once it is narrower than ROOT_PARAM_TOL or hits a zero), the minima
+    of ``|g|`` by TOUCH_SEARCH_ITERS golden-section steps on ``[lo_min,
+    hi_min]``, kept where ``|g| <= tol``. Every step evaluates ``g`` once for
+    all brackets and both golden points. Returns ``(t, idx)`` of the roots and
+    of the minima (None where there are none).
+    """
+    if brackets:
+        lo = np.concatenate([b[0] for b in brackets]).astype(float)
+        hi = np.concatenate([b[1] for b in brackets]).astype(float)
+        glo = np.concatenate([b[2] for b in brackets]).astype(float)
+        ghi = np.concatenate([b[3] for b in brackets]).astype(float)
+        ridx = np.concatenate([b[4] for b in brackets])
+    else:
+        lo = hi = glo = ghi = np.zeros(0)
+        ridx = np.zeros(0, dtype=np.intp)
+    n_r, n_m = len(lo), len(lo_min)
+    if n_r == 0 and n_m == 0:
+        return None, None
+    side = np.zeros(n_r, dtype=int)
+    done = np.zeros(n_r, dtype=bool)
+    mlo, mhi = lo_min.astype(float).copy(), hi_min.astype(float).copy()
+    ratio = GOLDEN_RATIO_INV
+    idx = np.concatenate([ridx, idx_min, idx_min])
+    for _ in range(max(ROOT_ITERS, TOUCH_SEARCH_ITERS)):
         den = ghi - glo
         t = np.where(
             den != 0, (lo * ghi - hi * glo) / np.where(den != 0, den, 1.0), 0.5 * (lo + hi)
         )
         t = np.clip(t, np.minimum(lo, hi), np.maximum(lo, hi))
-        gt = g(t, idx)
+        x1 = mhi - ratio * (mhi - mlo)
+        x2 = mlo + ratio * (mhi - mlo)
+        gall = g(np.concatenate([t, x1, x2]), idx)
+        gt = gall[:n_r]
         same_lo = np.sign(gt) == np.sign(glo)
+        live = ~done
         # Move the end on the side of the new point; halve the stale end's value (Illinois).
-        lo = np.where(same_lo, t, lo)
-        glo = np.where(same_lo, gt, glo)
-        hi = np.where(same_lo, hi, t)
-        ghi = np.where(same_lo, ghi, gt)
-        ghi = np.where(same_lo & (side == 1), 0.5 * ghi, ghi)
-        glo = np.where(~same_lo & (side == -1), 0.5 * glo, glo)
-        side = np.where(same_lo, 1, -1)
-        if np.all((np.abs(hi - lo) < ROOT_PARAM_TOL) | (gt == 0)):
-            break
-    return np.where(np.abs(glo) < np.abs(ghi), lo, hi)
+        nlo = np.where(same_lo, t, lo)
+        nglo = np.where(same_lo, gt, glo)
+        nhi = np.where(same_lo, hi, t)
+        nghi = np.where(same_lo, ghi, gt)
+        nghi = np.where(same_lo & (side == 1), 0.5 * nghi, nghi)
+        nglo = np.where(~same_lo & (side == -1), 0.5 * nglo, nglo)
+        lo = np.where(live, nlo, lo)
+        hi = np.where(live, nhi, hi)
+        glo = np.where(live, nglo, glo)
+        ghi = np.where(live, nghi, ghi)
+        side = np.where(live, np.where(same_lo, 1, -1), side)
+        done |= (np.abs(hi - lo) < ROOT_PARAM_TOL) | (gt == 0)
+        if n_m == 0:
+            if done.all():
+                break
+            continue
+        keep_left = np.abs(gall[n_r : n_r + n_m]) < np.abs(gall[n_r + n_m :])
+        mhi = np.where(keep_left, x2, mhi)
+        mlo = np.where(keep_left, mlo, x1)
+    roots = None
+    if n_r:
+        roots = (np.where(np.abs(glo) < np.abs(ghi), lo, hi), ridx)
+    minima = None
+    if n_m:
+        best = 0.5 * (mlo + mhi)
+        near = np.abs(g(best, idx_min)) <= tol
+        minima = (best[near], idx_min[near])
+    return roots, minima
 
 
 def curve_arc_params(
@@ -320,10 +365,11 @@ def curve_arc_params(
     ki, ai = np.nonzero(np.abs(vals) <= on)
     found_t.append(ts[ki])
     found_i.append(ai)
+    # Brackets of sign changes for the root finder: (lo, hi, g(lo), g(hi), arc index).
+    brackets: list[tuple[Array, Array, Array, Array, IntArray]] = []
     ki, ai = np.nonzero(np.sign(vals[:-1]) * np.sign(vals[1:]) < 0)
     if len(ki):
-        found_t.append(_illinois(g, ai, ts[ki], ts[ki + 1], vals[ki, ai], vals[ki + 1, ai]))
-        found_i.append(ai)
+        brackets.append((ts[ki], ts[ki + 1], vals[ki, ai], vals[ki + 1, ai], ai))
     # A sample on the circle (often the curve's end, where it meets the arc) hides
     # a crossing between it and its neighbour: sample such intervals finer.
     zero = np.abs(vals) <= on
@@ -336,9 +382,11 @@ def curve_arc_params(
         live = np.abs(gv) > on
         r, c = np.nonzero(live[:, :-1] & live[:, 1:] & (np.sign(gv[:, :-1]) != np.sign(gv[:, 1:])))
         if len(r):
-            found_t.append(_illinois(g, ai[r], tt[r, c], tt[r, c + 1], gv[r, c], gv[r, c + 1]))
-            found_i.append(ai[r])
+            brackets.append((tt[r, c], tt[r, c + 1], gv[r, c], gv[r, c + 1], ai[r]))
+    # Near-zero local minima of |g| (tangencies) for the golden-section search.
     absv = np.abs(vals)
+    gk = np.zeros(0, dtype=np.intp)
+    ga = np.zeros(0, dtype=np.intp)
     if len(ts) > 2:
         mid_ok = (
             (absv[1:-1] <= absv[:-2])
@@ -346,21 +394,15 @@ def curve_arc_params(
             & (np.sign(vals[:-2]) == np.sign(vals[2:]))
             & (absv[1:-1] < TOUCH_SEED_TOL * scale)
         )
-        ki, ai = np.nonzero(mid_ok)
-        ki = ki + 1
-        if len(ki):
-            lo, hi = ts[ki - 1].copy(), ts[ki + 1].copy()
-            ratio = GOLDEN_RATIO_INV
-            for _ in range(TOUCH_SEARCH_ITERS):
-                x1 = hi - ratio * (hi - lo)
-                x2 = lo + ratio * (hi - lo)
-                keep_left = np.abs(g(x1, ai)) < np.abs(g(x2, ai))
-                hi = np.where(keep_left, x2, hi)
-                lo = np.where(keep_left, lo, x1)
-            best = 0.5 * (lo + hi)
-            near = np.abs(g(best, ai)) <= on
-            found_t.append(best[near])
-            found_i.append(ai[near])
+        gk, ga = np.nonzero(mid_ok)
+        gk = gk + 1
+    roots, tangent = _roots_and_minima(g, brackets, ts[gk - 1], ts[gk + 1], ga, on)
+    if roots is not None:
+        found_t.append(roots[0])
+        found_i.append(roots[1])
+    if tangent is not None:
+        found_t.append(tangent[0])
+        found_i.append(tangent[1])
     t_all = np.concatenate(found_t)
     i_all = np.concatenate(found_i)
     if len(t_all) == 0:

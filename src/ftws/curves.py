@@ -34,7 +34,16 @@ from .tolerances import (
     TANGENT_STEP,
 )
 
-__all__ = ["Arc", "ConfigFunction", "Curve", "ForwardMap", "ParamCurve", "Piece", "restrict_curve"]
+__all__ = [
+    "Arc",
+    "ConfigFunction",
+    "Curve",
+    "ForwardMap",
+    "ParamCurve",
+    "Piece",
+    "param_points_and_tangents",
+    "restrict_curve",
+]
 
 Array = npt.NDArray[np.float64]
 ConfigFunction = Callable[[Array], Array]
@@ -310,6 +319,49 @@ class Piece:
     def joints(self, n: int = 2) -> Array:
         """``n`` configurations (radians) evenly along the piece, shape (n, n_joints)."""
         return self.curve.joints(np.linspace(self.ta, self.tb, n))
+
+
+def param_points_and_tangents(
+    curves: Sequence[ParamCurve], t: Array, tangents: bool = True
+) -> tuple[Array, Array]:
+    """Points (and tangents, as :meth:`ParamCurve.tangent`) of many curves, one ``t`` each.
+
+    Curves that share one ``func`` (the runs of one trace, or restrictions of
+    one curve) are evaluated in one call. Returns arrays of shape (N, 2); the
+    tangents are zeros when ``tangents`` is False.
+
+    Examples
+    --------
+    >>> line = ParamCurve(lambda t: np.stack([t, 2 * t], -1), lambda q: q, 1.0, 0.0, 1.0, "")
+    >>> pts, tan = param_points_and_tangents([line, restrict_curve(line, 0.5, 1.0)], [0.25, 0.75])
+    >>> pts.tolist(), tan.round(12).tolist()
+    ([[0.25, 0.5], [0.75, 1.5]], [[1.0, 2.0], [1.0, 2.0]])
+    """
+    n = len(curves)
+    t = np.asarray(t, dtype=float)
+    pts = np.empty((n, 2))
+    tan = np.zeros((n, 2))
+    groups: dict[int, list[int]] = {}
+    for k, c in enumerate(curves):
+        groups.setdefault(id(c.func), []).append(k)
+    for members in groups.values():
+        idx = np.array(members)
+        first = curves[members[0]]
+        tk = t[idx]
+        if not tangents:
+            pts[idx] = first.point(tk)
+            continue
+        t0 = np.array([curves[k].t0 for k in members])
+        t1 = np.array([curves[k].t1 for k in members])
+        h = TANGENT_STEP * np.maximum(1.0, t1 - t0)
+        ta = np.clip(tk - h, t0, t1)
+        tb = np.clip(tk + h, t0, t1)
+        m = len(idx)
+        p = first.point(np.concatenate([tk, ta, tb]))
+        d = (tb - ta)[..., None]
+        pts[idx] = p[:m]
+        tan[idx] = (p[2 * m :] - p[m : 2 * m]) / np.where(d > 0, d, 1.0)
+    return pts, tan
 
 
 def restrict_curve(curve: Curve, ta: float, tb: float) -> Curve:

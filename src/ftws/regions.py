@@ -34,7 +34,8 @@ import shapely
 from scipy.spatial import cKDTree
 
 from .angles import interval_offset
-from .arrangement import Arc, Curve, Piece, restrict_curve, split_into_pieces
+from .arrangement import Arc, Curve, ParamCurve, Piece, restrict_curve, split_into_pieces
+from .curves import param_points_and_tangents
 from .tolerances import (
     AREA_ROUNDING,
     BISECT_STEPS,
@@ -142,7 +143,7 @@ def _distance_to_curves(points: Array, curves: Sequence[Curve], scale: float) ->
     for k, c in enumerate(curves):
         if isinstance(c, Arc):
             continue
-        poly = c.point(c.samples(c.t0, c.t1, SIDE_POLYLINE_ERROR * scale))
+        _, poly = c.coarse(SIDE_POLYLINE_ERROR * scale)
         seg = shapely.linestrings(poly)
         out[:, k] = shapely.distance(shapely.points(points), seg)
     return out
@@ -172,9 +173,11 @@ def _side_tests(
         e = np.stack([np.cos(t[is_arc]), np.sin(t[is_arc])], axis=-1)
         mid[is_arc] = cen + rad * e
         tan[is_arc] = rad * np.stack([-e[:, 1], e[:, 0]], axis=-1)
-    for k in np.flatnonzero(~is_arc).tolist():
-        mid[k] = curves_of[k].point(np.array(t[k]))
-        tan[k] = curves_of[k].tangent(np.array(t[k]))
+    others = np.flatnonzero(~is_arc)
+    if len(others):
+        mid[others], tan[others] = param_points_and_tangents(
+            [_param(curves_of[k]) for k in others.tolist()], t[others]
+        )
     norm = np.hypot(tan[:, 0], tan[:, 1])
     normal = np.stack([-tan[:, 1], tan[:, 0]], axis=-1) / np.where(norm > 0, norm, 1.0)[:, None]
     dist = _distance_to_curves(mid, curves, scale)
@@ -204,6 +207,12 @@ def _side_tests(
     eps = np.clip(EPS_FRACTION * nearest, EPS_MIN * scale, EPS_MAX * scale)
     inside = membership(np.concatenate([mid + eps[:, None] * normal, mid - eps[:, None] * normal]))
     return inside[:n], inside[n:], norm
+
+
+def _param(curve: Curve) -> ParamCurve:
+    """A curve known not to be an arc, as a ParamCurve (for the type checker)."""
+    assert isinstance(curve, ParamCurve)
+    return curve
 
 
 def classify_pieces(
@@ -238,8 +247,11 @@ def _oriented_points(boundary: Sequence[BoundaryPiece]) -> Array:
         rad = np.array([a.radius for a in arcs])[:, None, None]
         ang = t[is_arc]
         out[is_arc] = cen + rad * np.stack([np.cos(ang), np.sin(ang)], axis=-1)
-    for k in np.flatnonzero(~is_arc).tolist():
-        out[k] = boundary[k].piece.curve.point(t[k])
+    others = np.flatnonzero(~is_arc)
+    if len(others):
+        owners = [_param(boundary[k].piece.curve) for k in others.tolist() for _ in range(3)]
+        pts, _ = param_points_and_tangents(owners, t[others].ravel(), tangents=False)
+        out[others] = pts.reshape(len(others), 3, 2)
     backward = np.array([bp.orientation < 0 for bp in boundary], dtype=bool)
     out[backward] = out[backward, ::-1]
     return out

@@ -40,6 +40,7 @@ from .arrangement import Arc, Curve, ParamCurve, without_arc_copies
 from .kinematics import forward_kinematics
 from .names import JOINTS, PRE_FAILURE, locked_joint
 from .robot import JointLimits, Robot
+from .searches import section_search
 from .tolerances import (
     DEGENERATE_TOL,
     MERGE_TOL,
@@ -562,13 +563,15 @@ def _param_runs(
 
 
 def _bisect_valid(func: Callable[[Array], Array], good: Array, bad: Array) -> Array:
-    """Bisect each bracket ``[good, bad]`` toward where ``func`` stops being finite (batched)."""
-    good, bad = np.array(good, dtype=float), np.array(bad, dtype=float)
-    if len(good) == 0:
-        return good
-    for _ in range(VALID_BISECT_STEPS):
-        mid = 0.5 * (good + bad)
-        ok = np.all(np.isfinite(func(mid)), axis=-1)
-        good = np.where(ok, mid, good)
-        bad = np.where(ok, bad, mid)
-    return good
+    """Where ``func`` stops being finite going from each ``good`` toward its ``bad`` (batched).
+
+    A multi-section search (:func:`~ftws.searches.section_search`) keeping the
+    first invalid point's sub-interval (the end of the valid run that starts at
+    ``good``): 15 steps of 15 points narrow each bracket by ``2**-60``, as 60
+    bisection steps would.
+    """
+
+    def valid(t: Array) -> npt.NDArray[np.bool_]:
+        return np.all(np.isfinite(func(t)), axis=-1)
+
+    return section_search(valid, good, bad, VALID_BISECT_STEPS)[0]

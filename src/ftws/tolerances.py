@@ -101,6 +101,7 @@ __all__ = [
     "ZERO_END_SAMPLES",
     "RUN_SAMPLES",
     "VALID_BISECT_STEPS",
+    "SECTIONS",
     "REFINE_MEETING_ITERS",
     "STALL_STEPS",
     "ROOT_ITERS",
@@ -276,8 +277,10 @@ COPY_BISECT_STEPS = 48
 ZERO_END_SAMPLES = 16
 #: Samples locating the runs where a non-circular candidate family is defined.
 RUN_SAMPLES = 181
-#: Bisection steps locating the end of such a run.
+#: Precision (in bisection steps, bits) locating the end of such a run.
 VALID_BISECT_STEPS = 60
+#: Points per bracket and step of a multi-section search (each step narrows it 16 times).
+SECTIONS = 15
 #: Levenberg-Marquardt iterations of a meeting refinement.
 REFINE_MEETING_ITERS = 60
 #: Steps over which a meeting refinement's progress is judged (see STALL_GAIN).

@@ -189,3 +189,16 @@ def test_import_does_not_load_viser() -> None:
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
+
+
+def test_import_loads_no_heavy_modules() -> None:
+    # Issue 10: `import ftws` and a plain compute stay light. scipy.spatial and
+    # scipy.sparse (0.9 s together on the development machine), scipy.optimize,
+    # matplotlib and viser are imported only by the calls that need them.
+    heavy = ["scipy.spatial", "scipy.sparse", "scipy.optimize", "matplotlib", "viser"]
+    code = (
+        "import sys, ftws; ftws.compute((1, 2, 1), [(-11, 11), (-100, 100), (-150, 150)]); "
+        f"print([m for m in {heavy!r} if m in sys.modules])"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"

@@ -31,7 +31,6 @@ from dataclasses import dataclass, replace
 import numpy as np
 import numpy.typing as npt
 import shapely
-from scipy.spatial import cKDTree
 
 from .angles import interval_offset
 from .arrangement import Arc, Curve, ParamCurve, Piece, restrict_curve, split_into_pieces
@@ -291,6 +290,8 @@ def _close_pairs(a: Array, b: Array, tol: float) -> list[tuple[int, int]]:
         d = np.sqrt(((a[:, None, :] - b[None, :, :]) ** 2).sum(axis=-1))
         np.fill_diagonal(d, np.inf)
         return [(int(i), int(j)) for i, j in np.argwhere(d <= tol)]
+    from scipy.spatial import cKDTree  # imported here: scipy.spatial is slow to load
+
     near = cKDTree(b).query_ball_point(a, tol)
     return [(i, int(j)) for i, js in enumerate(near) for j in js if j != i]
 
@@ -358,7 +359,14 @@ def _snap_ends(lines: list[Array], tol: float) -> None:
             a = int(parent[a])
         return a
 
-    for a, b in cKDTree(ends).query_pairs(tol):
+    if len(ends) <= 2 * DENSE_PAIRS:
+        d2 = ((ends[:, None, :] - ends[None, :, :]) ** 2).sum(axis=-1)
+        pairs = np.argwhere(np.triu(d2 <= tol * tol, 1)).tolist()
+    else:
+        from scipy.spatial import cKDTree  # imported here: scipy.spatial is slow to load
+
+        pairs = cKDTree(ends).query_pairs(tol)
+    for a, b in pairs:
         ra, rb = find(a), find(b)
         if ra != rb:
             parent[max(ra, rb)] = min(ra, rb)
@@ -492,6 +500,8 @@ def boundary_is_closed(boundary: Sequence[BoundaryPiece], tol: float) -> bool:
     if len(boundary) <= DENSE_PAIRS:
         gaps = np.sqrt(((stops[:, None, :] - starts[None, :, :]) ** 2).sum(axis=-1))
         return bool(np.all(gaps.min(axis=1) <= tol))
+    from scipy.spatial import cKDTree  # imported here: scipy.spatial is slow to load
+
     dist, _ = cKDTree(starts).query(stops)
     return bool(np.all(dist <= tol))
 

@@ -19,7 +19,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
-from scipy.optimize import minimize
 
 from . import validation as check
 from .angles import JointLimits, in_interval, interval_offset, wrap_angle
@@ -206,6 +205,8 @@ def _closest_configuration(
         jy = (c1 + c2 + c3, c2 + c3, c3)
         grad = np.array([jx[k] * rx + jy[k] * ry for k in free])
         return 0.5 * (rx * rx + ry * ry), grad
+
+    from scipy.optimize import minimize  # imported here: `import ftws` stays light
 
     bounds = [(None, None) if lim.is_full else (0.0, lim.span) for lim in lims]
     best_s = np.array([ga[starts[0]], gb[starts[0]]])

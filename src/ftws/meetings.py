@@ -32,7 +32,6 @@ from .tolerances import (
     ANGLE_TOL,
     ARC_COARSE_ERROR,
     CURVE_COARSE_ERROR,
-    GOLDEN_RATIO_INV,
     HIT_PARAM_TOL,
     JUNCTION_TOL,
     LM_DAMPING_STALL,
@@ -43,6 +42,7 @@ from .tolerances import (
     REFINED_GAP2,
     ROOT_ITERS,
     ROOT_PARAM_TOL,
+    SECTIONS,
     SELF_COARSE_ERROR,
     SELF_PARAM_GAP,
     STALL_GAIN,
@@ -272,10 +272,12 @@ def _roots_and_minima(
 
     The roots by Illinois false position (up to ROOT_ITERS steps, each bracket
     frozen once it is narrower than ROOT_PARAM_TOL or hits a zero), the minima
-    of ``|g|`` by TOUCH_SEARCH_ITERS golden-section steps on ``[lo_min,
-    hi_min]``, kept where ``|g| <= tol``. Every step evaluates ``g`` once for
-    all brackets and both golden points. Returns ``(t, idx)`` of the roots and
-    of the minima (None where there are none).
+    of ``|g|`` by TOUCH_SEARCH_ITERS multi-section steps on ``[lo_min,
+    hi_min]`` (SECTIONS points each, keeping the two sub-intervals beside the
+    smallest: ``8**-12``, finer than 40 golden-section steps), kept where
+    ``|g| <= tol``. Every step evaluates ``g`` once for all brackets and
+    section points. Returns ``(t, idx)`` of the roots and of the minima (None
+    where there are none).
     """
     if brackets:
         lo = np.concatenate([b[0] for b in brackets]).astype(float)
@@ -292,17 +294,23 @@ def _roots_and_minima(
     side = np.zeros(n_r, dtype=int)
     done = np.zeros(n_r, dtype=bool)
     mlo, mhi = lo_min.astype(float).copy(), hi_min.astype(float).copy()
-    ratio = GOLDEN_RATIO_INV
-    idx = np.concatenate([ridx, idx_min, idx_min])
-    for _ in range(max(ROOT_ITERS, TOUCH_SEARCH_ITERS)):
+    frac = np.arange(1, SECTIONS + 1) / (SECTIONS + 1)
+    rows = np.arange(n_m)
+    for step in range(max(ROOT_ITERS, TOUCH_SEARCH_ITERS)):
         den = ghi - glo
         t = np.where(
             den != 0, (lo * ghi - hi * glo) / np.where(den != 0, den, 1.0), 0.5 * (lo + hi)
         )
         t = np.clip(t, np.minimum(lo, hi), np.maximum(lo, hi))
-        x1 = mhi - ratio * (mhi - mlo)
-        x2 = mlo + ratio * (mhi - mlo)
-        gall = g(np.concatenate([t, x1, x2]), idx)
+        minimise = step < TOUCH_SEARCH_ITERS and n_m > 0
+        if minimise:
+            xs = mlo[:, None] + frac[None, :] * (mhi - mlo)[:, None]
+            gall = g(
+                np.concatenate([t, xs.ravel()]),
+                np.concatenate([ridx, np.repeat(idx_min, SECTIONS)]),
+            )
+        else:
+            gall = g(t, ridx)
         gt = gall[:n_r]
         same_lo = np.sign(gt) == np.sign(glo)
         live = ~done
@@ -319,13 +327,14 @@ def _roots_and_minima(
         ghi = np.where(live, nghi, ghi)
         side = np.where(live, np.where(same_lo, 1, -1), side)
         done |= (np.abs(hi - lo) < ROOT_PARAM_TOL) | (gt == 0)
-        if n_m == 0:
-            if done.all():
-                break
-            continue
-        keep_left = np.abs(gall[n_r : n_r + n_m]) < np.abs(gall[n_r + n_m :])
-        mhi = np.where(keep_left, x2, mhi)
-        mlo = np.where(keep_left, mlo, x1)
+        if minimise:
+            # Keep the two sub-intervals beside the smallest |g| (8 times narrower).
+            j = np.argmin(np.abs(gall[n_r:].reshape(n_m, SECTIONS)), axis=1)
+            nlo = np.where(j > 0, xs[rows, np.maximum(j - 1, 0)], mlo)
+            mhi = np.where(j < SECTIONS - 1, xs[rows, np.minimum(j + 1, SECTIONS - 1)], mhi)
+            mlo = nlo
+        elif done.all():
+            break
     roots = None
     if n_r:
         roots = (np.where(np.abs(glo) < np.abs(ghi), lo, hi), ridx)
@@ -343,9 +352,9 @@ def curve_arc_params(
     """Meeting points of a curve with each of several arcs, from exact signed distances.
 
     ``g(s) = |a(s) - centre| - radius`` is exact, so crossings are its sign
-    changes (refined by bisection) and tangencies its near-zero local minima
-    (refined by golden-section search); each is kept where it lies on the arc.
-    All arcs are refined together.
+    changes (refined by false position) and tangencies its near-zero local
+    minima (refined by multi-section search); each is kept where it lies on
+    the arc. All arcs are refined together.
     """
     out: list[list[tuple[float, float]]] = [[] for _ in arcs]
     if not arcs:
@@ -383,7 +392,7 @@ def curve_arc_params(
         r, c = np.nonzero(live[:, :-1] & live[:, 1:] & (np.sign(gv[:, :-1]) != np.sign(gv[:, 1:])))
         if len(r):
             brackets.append((tt[r, c], tt[r, c + 1], gv[r, c], gv[r, c + 1], ai[r]))
-    # Near-zero local minima of |g| (tangencies) for the golden-section search.
+    # Near-zero local minima of |g| (tangencies) for the multi-section search.
     absv = np.abs(vals)
     gk = np.zeros(0, dtype=np.intp)
     ga = np.zeros(0, dtype=np.intp)

@@ -287,8 +287,8 @@ REFINE_MEETING_ITERS = 60
 STALL_STEPS = 4
 #: Iterations of the bracketed (Illinois) root search.
 ROOT_ITERS = 40
-#: Golden-section steps of a tangency search.
-TOUCH_SEARCH_ITERS = 40
+#: Multi-section steps of a tangency search (each keeps 2 of 16 sub-intervals: 8**-12 in all).
+TOUCH_SEARCH_ITERS = 12
 #: Initial samples of a non-circular curve, refinement rounds, and the most samples kept.
 CURVE_START_SAMPLES = 33
 CURVE_REFINE_ROUNDS = 64

@@ -37,6 +37,7 @@ from .meetings import (
     intersection_params,
     self_crossing_params,
 )
+from .searches import section_search
 from .tolerances import (
     COPY_BISECT_STEPS,
     COPY_SAMPLES,
@@ -71,7 +72,8 @@ def without_arc_copies(curves: list[Curve], scale: float) -> list[Curve]:
     (wholly when the range is symmetric). Both would then be classified as
     boundary there and counted twice by Green's theorem, so the copy goes and
     the arc (exact, and grouped with the arcs it coincides with) stays. The
-    ends of each copied stretch are located by bisection on the parameter.
+    ends of each copied stretch are located together by a multi-section search
+    on the parameter (:func:`~ftws.searches.section_search`).
     """
     arcs = [c for c in curves if isinstance(c, Arc)]
     if not arcs:
@@ -110,15 +112,8 @@ def without_arc_copies(curves: list[Curve], scale: float) -> list[Curve]:
         if run.all():
             continue
 
-        def edge(t_on: float, t_off: float, curve: ParamCurve = c) -> float:
-            for _ in range(COPY_BISECT_STEPS):
-                mid = 0.5 * (t_on + t_off)
-                if on_an_arc(curve.point(np.array([mid]))).item():
-                    t_on = mid
-                else:
-                    t_off = mid
-            return t_off
-
+        # Stretches off the copies: [start, stop) in sample indices.
+        stretches: list[tuple[int, int]] = []
         k = 0
         n = len(ts)
         while k < n:
@@ -128,8 +123,27 @@ def without_arc_copies(curves: list[Curve], scale: float) -> list[Curve]:
             start = k
             while k < n and not run[k]:
                 k += 1
-            lo = ts[start] if start == 0 else edge(ts[start - 1], ts[start])
-            hi = ts[k - 1] if k == n else edge(ts[k], ts[k - 1])
+            stretches.append((start, k))
+        # Each inner end lies between a sample on an arc and one off it: locate
+        # all of them together (the first point off the arc, from the on side).
+        t_on: list[float] = []
+        t_off: list[float] = []
+        for start, stop in stretches:
+            if start > 0:
+                t_on.append(ts[start - 1])
+                t_off.append(ts[start])
+            if stop < n:
+                t_on.append(ts[stop])
+                t_off.append(ts[stop - 1])
+
+        def on_copy(t: Array, curve: ParamCurve = c) -> npt.NDArray[np.bool_]:
+            return on_an_arc(curve.point(t))
+
+        _, ends = section_search(on_copy, np.array(t_on), np.array(t_off), COPY_BISECT_STEPS)
+        e = iter(ends.tolist())
+        for start, stop in stretches:
+            lo = ts[start] if start == 0 else next(e)
+            hi = ts[stop - 1] if stop == n else next(e)
             if hi > lo:
                 out.append(restrict_curve(c, float(lo), float(hi)))
     return out

@@ -352,40 +352,35 @@ def _branch_corner_traces(
 
 def _face_circle(
     links: Sequence[float], locked: int, theta: Array, face: tuple[int, float]
-) -> tuple[Array, Array, Array]:
+) -> tuple[Array | float, Array | float, Array, Array]:
     """Circle traced by the free healthy joint with ``q_locked = theta`` and ``q_j = v``.
 
-    Returns centres (K, 2), radii (K,) and the angle offset (K,) such that the
-    free joint is ``phi - offset``.
+    Returns the centre's coordinates ``cx``, ``cy``, the radius and the angle
+    offset such that the free joint is ``phi - offset``; each an array shaped
+    like ``theta``, or a float where it does not depend on ``theta`` (this runs
+    thousands of times per region on small arrays, so it builds no stacked
+    arrays).
     """
-    l1, l2, l3 = links
+    l1, l2, l3 = (float(v) for v in links)
     j, v = face
     k = 6 - locked - j
     theta = np.asarray(theta, dtype=float)
-    q = np.zeros(theta.shape + (3,))
-    q[..., locked - 1] = theta
-    q[..., j - 1] = v
-    # Reuse the arc construction, vectorised by hand for the three free joints.
-    if k == 1:
-        p0 = forward_kinematics(links, q)
-        center = np.zeros_like(p0)
-        radius = np.hypot(p0[..., 0], p0[..., 1])
-        offset = np.arctan2(p0[..., 1], p0[..., 0])
-    elif k == 2:
-        q1, q3 = q[..., 0], q[..., 2]
+    q: dict[int, Array | float] = {locked: theta, j: v}
+    if k == 1:  # the arm from joint 1 outward turns about the base
+        q2, q3 = q[2], q[3]
+        a3 = q2 + q3
+        px = l1 + l2 * np.cos(q2) + l3 * np.cos(a3)
+        py = l2 * np.sin(q2) + l3 * np.sin(a3)
+        return 0.0, 0.0, np.hypot(px, py), np.arctan2(py, px)
+    if k == 2:
+        q1, q3 = q[1], q[3]
         vx, vy = l2 + l3 * np.cos(q3), l3 * np.sin(q3)
-        center = l1 * np.stack([np.cos(q1), np.sin(q1)], axis=-1)
-        radius = np.hypot(vx, vy)
-        offset = q1 + np.arctan2(vy, vx)
-    else:
-        q1, q2 = q[..., 0], q[..., 1]
-        center = np.stack(
-            [l1 * np.cos(q1) + l2 * np.cos(q1 + q2), l1 * np.sin(q1) + l2 * np.sin(q1 + q2)],
-            axis=-1,
-        )
-        radius = np.full(theta.shape, float(l3))
-        offset = q1 + q2
-    return center, radius, offset
+        return l1 * np.cos(q1), l1 * np.sin(q1), np.hypot(vx, vy), q1 + np.arctan2(vy, vx)
+    q1, q2 = q[1], q[2]
+    a2 = q1 + q2
+    cx = l1 * np.cos(q1) + l2 * np.cos(a2)
+    cy = l1 * np.sin(q1) + l2 * np.sin(a2)
+    return cx, cy, np.full(theta.shape, l3), np.asarray(a2)
 
 
 def _corner_trace(
@@ -397,6 +392,7 @@ def _corner_trace(
     tag: str,
 ) -> list[Curve | None]:
     fam = f"{tag}:corner q{face_a[0]}=b,q{face_b[0]}=b"
+    l1, l2, l3 = (float(v) for v in links)
     lim = ranges[locked - 1]
     ka = 6 - locked - face_a[0]
     kb = 6 - locked - face_b[0]
@@ -413,40 +409,44 @@ def _corner_trace(
 
         def func(t: Array, sign: float = sign) -> Array:
             t = np.asarray(t, dtype=float)
-            ca, ra, oa = _face_circle(links, locked, t, face_a)
-            cb, rb, ob = _face_circle(links, locked, t, face_b)
-            d = cb - ca
-            dist = np.hypot(d[..., 0], d[..., 1])
+            cax, cay, ra, oa = _face_circle(links, locked, t, face_a)
+            cbx, cby, rb, ob = _face_circle(links, locked, t, face_b)
+            dx, dy = cbx - cax, cby - cay
+            dist = np.hypot(dx, dy)
             with np.errstate(divide="ignore", invalid="ignore"):
-                ux, uy = d[..., 0] / dist, d[..., 1] / dist
+                ux, uy = dx / dist, dy / dist
                 if same_joint:
                     along = (dist**2 + ra**2 - rb**2) / (2 * dist)
                     h2 = ra**2 - along**2
                     ok = (dist > TANGENT_TOL * scale) & (h2 >= 0)
                     h = np.sqrt(np.where(ok, h2, 0.0))
-                    px = ca[..., 0] + along * ux - sign * h * uy
-                    py = ca[..., 1] + along * uy + sign * h * ux
+                    px = cax + along * ux - sign * h * uy
+                    py = cay + along * uy + sign * h * ux
                 else:
-                    q0 = np.zeros(t.shape + (3,))
-                    q0[..., locked - 1] = t
-                    q0[..., face_a[0] - 1] = face_a[1]
-                    q0[..., face_b[0] - 1] = face_b[1]
-                    p0 = forward_kinematics(links, q0)
-                    rel = p0 - ca
-                    along = rel[..., 0] * ux + rel[..., 1] * uy
-                    px = 2 * (ca[..., 0] + along * ux) - p0[..., 0]
-                    py = 2 * (ca[..., 1] + along * uy) - p0[..., 1]
+                    # The configuration on both faces (the box corner), mirrored.
+                    q0: dict[int, Array | float] = {
+                        locked: t,
+                        face_a[0]: face_a[1],
+                        face_b[0]: face_b[1],
+                    }
+                    a2 = q0[1] + q0[2]
+                    a3 = a2 + q0[3]
+                    p0x = l1 * np.cos(q0[1]) + l2 * np.cos(a2) + l3 * np.cos(a3)
+                    p0y = l1 * np.sin(q0[1]) + l2 * np.sin(a2) + l3 * np.sin(a3)
+                    along = (p0x - cax) * ux + (p0y - cay) * uy
+                    px = 2 * (cax + along * ux) - p0x
+                    py = 2 * (cay + along * uy) - p0y
                     ok = dist > TANGENT_TOL * scale
-            phia = np.arctan2(py - ca[..., 1], px - ca[..., 0])
-            phib = np.arctan2(py - cb[..., 1], px - cb[..., 0])
-            qa, qb = phia - oa, phib - ob
+            qa = np.arctan2(py - cay, px - cax) - oa
+            qb = np.arctan2(py - cby, px - cbx) - ob
             ok &= in_interval(qa, ranges[ka - 1].lower, ranges[ka - 1].span)
             ok &= in_interval(qb, ranges[kb - 1].lower, ranges[kb - 1].span)
-            q = np.zeros(t.shape + (3,))
+            q = np.empty(t.shape + (3,))
             q[..., locked - 1] = t
             q[..., face_a[0] - 1] = face_a[1]
             q[..., ka - 1] = qa
-            return np.where(ok[..., None], q, np.nan)
+            q[~ok] = np.nan
+            return q
 
         if locked == 1:
             out += _rotating_traces(func, links, lim, fam)

@@ -271,7 +271,7 @@ DENSE_PAIRS = 200
 BISECT_STEPS = 40
 #: Points of a non-circular candidate checked against the arcs for retraced stretches.
 COPY_SAMPLES = 257
-#: Bisection steps locating the end of a retraced stretch.
+#: Precision (in bisection steps, bits) locating the end of a retraced stretch.
 COPY_BISECT_STEPS = 48
 #: Extra samples in a coarse interval that ends on a circle (a hidden crossing next to it).
 ZERO_END_SAMPLES = 16

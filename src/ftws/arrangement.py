@@ -149,7 +149,9 @@ def without_arc_copies(curves: list[Curve], scale: float) -> list[Curve]:
     return out
 
 
-def split_into_pieces(curves: Sequence[Curve], scale: float) -> list[Piece]:
+def split_into_pieces(
+    curves: Sequence[Curve], scale: float, groups: Sequence[int] | None = None
+) -> list[Piece]:
     """Split curves at all their mutual intersections: the paper's W-check step.
 
     Coincident arcs are split at each other's ends and their common pieces kept
@@ -160,6 +162,13 @@ def split_into_pieces(curves: Sequence[Curve], scale: float) -> list[Piece]:
     curves : sequence of Arc or ParamCurve
     scale : float
         Length scale (the reach) for tolerances.
+    groups : sequence of int, optional
+        A label per curve. Curves with one label ``>= 0`` are already split
+        against each other (pieces of one region's boundary, which meet only
+        at their ends): the meetings of a curve that is not a circle with the
+        curves of its own group, and its self-crossings, are not searched
+        again (arcs, intersected in closed form, meet all arcs). ``-1``, or no
+        ``groups``, meets everything.
 
     Returns
     -------
@@ -169,18 +178,29 @@ def split_into_pieces(curves: Sequence[Curve], scale: float) -> list[Piece]:
     n = len(curves)
     arc_idx = [k for k, c in enumerate(curves) if isinstance(c, Arc)]
     arcs = [c for c in curves if isinstance(c, Arc)]
+    label = [-1] * n if groups is None else [int(g) for g in groups]
+    if len(label) != n:
+        raise ValueError(f"groups must give one label per curve ({n}), got {len(label)}")
     coincident = arc_meetings(arcs, scale, arc_idx, cuts)
     for a in range(n):
         ca = curves[a]
         if not isinstance(ca, ParamCurve):
             continue
-        cuts[a].extend(self_crossing_params(ca, scale))
-        for k, hits in zip(arc_idx, curve_arc_params(ca, arcs, scale)):
+        own = label[a]
+        if own < 0:
+            cuts[a].extend(self_crossing_params(ca, scale))
+            others = arc_idx
+        else:
+            others = [k for k in arc_idx if label[k] != own]
+        other_arcs = [c for k in others if isinstance(c := curves[k], Arc)]
+        for k, hits in zip(others, curve_arc_params(ca, other_arcs, scale)):
             for ta, tb in hits:
                 cuts[a].append(ta)
                 cuts[k].append(tb)
         for b in range(a + 1, n):
             cb = curves[b]
+            if own >= 0 and label[b] == own:
+                continue
             if isinstance(cb, ParamCurve):
                 for ta, tb in curve_curve_params(ca, cb, scale):
                     cuts[a].append(ta)

@@ -417,12 +417,15 @@ def build_region(
     max_error: float,
     *,
     key: Hashable = None,
+    groups: Sequence[int] | None = None,
 ) -> Region:
     """Split, classify and assemble one region from its candidate curves.
 
     ``membership`` is the exact test of the region (points ``(N, 2)`` to
     ``(N,)`` bool): this module knows no kinematics. ``key`` becomes
-    :attr:`Region.key` (a unique key when it is None).
+    :attr:`Region.key` (a unique key when it is None). ``groups`` labels
+    curves already split against each other (see
+    :func:`ftws.arrangement.split_into_pieces`).
 
     The polygon's area must match the exact area within ``perimeter *
     max_error`` (its chords' deviation). Where a region has features thinner
@@ -439,7 +442,7 @@ def build_region(
     >>> empty.area, empty.components, empty.geometry.is_empty
     (0.0, 0, True)
     """
-    pieces = split_into_pieces(curves, scale)
+    pieces = split_into_pieces(curves, scale, groups)
     boundary = classify_pieces(pieces, curves, membership, scale)
     area = _green_area(boundary, scale)
     error = max_error

@@ -476,16 +476,23 @@ def compute_robot(robot: Robot, *, resolution: float | None = None) -> Workspace
         # WF's boundary lies on its parts' boundaries. A part whose area came from
         # the arrangement-wide fallback has piece verdicts that cannot be trusted:
         # give WF all of that part's candidate curves instead.
+        # The true pieces of one part meet only at their ends: label them by part,
+        # so that only meetings between different parts are searched.
         curves: list[Curve] = []
-        for part in parts:
+        groups: list[int] = []
+        for label, part in enumerate(parts):
             region = regions[part]
             if region.exact_area:
                 curves += [
                     restrict_curve(bp.curve, bp.piece.ta, bp.piece.tb) for bp in region.boundary
                 ]
+                groups += [label] * len(region.boundary)
             else:
                 curves += list(region.candidates)
-        return build_region(FAILURE_TOLERANT, curves, member_wf, scale, max_error, key=wf_key)
+                groups += [-1] * len(region.candidates)
+        return build_region(
+            FAILURE_TOLERANT, curves, member_wf, scale, max_error, key=wf_key, groups=groups
+        )
 
     wf_key = region_key(robot, FAILURE_TOLERANT, max_error)
     regions[FAILURE_TOLERANT] = _cached(wf_key, build_wf)

@@ -33,6 +33,7 @@ from .meetings import (
     arc_meetings,
     arc_param,
     curve_arc_params,
+    curve_boxes_near,
     curve_curve_params,
     intersection_params,
     self_crossing_params,
@@ -182,6 +183,7 @@ def split_into_pieces(
     if len(label) != n:
         raise ValueError(f"groups must give one label per curve ({n}), got {len(label)}")
     coincident = arc_meetings(arcs, scale, arc_idx, cuts)
+    near_boxes = curve_boxes_near(curves, scale)
     for a in range(n):
         ca = curves[a]
         if not isinstance(ca, ParamCurve):
@@ -201,7 +203,7 @@ def split_into_pieces(
             cb = curves[b]
             if own >= 0 and label[b] == own:
                 continue
-            if isinstance(cb, ParamCurve):
+            if isinstance(cb, ParamCurve) and near_boxes[a, b]:
                 for ta, tb in curve_curve_params(ca, cb, scale):
                     cuts[a].append(ta)
                     cuts[b].append(tb)

@@ -59,6 +59,7 @@ from .tolerances import (
 __all__ = [
     "arc_meetings",
     "arc_param",
+    "curve_boxes_near",
     "curve_arc_params",
     "curve_curve_params",
     "intersection_params",
@@ -127,6 +128,27 @@ def _nearest_on_polyline(points: Array, poly: Array) -> Array:
     foot = a0[None] + u[..., None] * d[None]
     dist = np.hypot(points[:, None, 0] - foot[..., 0], points[:, None, 1] - foot[..., 1])
     return dist.min(axis=1)
+
+
+def curve_boxes_near(curves: Sequence[Curve], scale: float) -> npt.NDArray[np.bool_]:
+    """Which pairs of curves that are not circles pass :func:`curve_curve_params`' box test.
+
+    The same test on the same cached polylines, for all pairs at once (shape
+    (n, n), False for pairs with an arc), so that pairs whose boxes lie apart
+    are not visited.
+    """
+    n = len(curves)
+    if sum(isinstance(c, ParamCurve) for c in curves) < 2:
+        return np.zeros((n, n), dtype=bool)
+    coarse = CURVE_COARSE_ERROR * scale
+    lo = np.full((n, 2), np.inf)
+    hi = np.full((n, 2), -np.inf)
+    for k, c in enumerate(curves):
+        if isinstance(c, ParamCurve):
+            _, pts = _coarse(c, coarse)
+            lo[k], hi[k] = pts.min(0), pts.max(0)
+    apart = (lo[:, None, :] > hi[None, :, :] + 2 * coarse).any(-1)
+    return ~(apart | apart.T)
 
 
 def curve_curve_params(a: Curve, b: Curve, scale: float) -> list[tuple[float, float]]:

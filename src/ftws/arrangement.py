@@ -221,35 +221,59 @@ def split_into_pieces(
                 angles, np.full_like(angles, arc.phi0), np.full_like(angles, arc.span)
             )
             cuts[k].extend(float(v) for v in mapped[np.isfinite(mapped)])
-    pieces: list[Piece] = []
-    kept: dict[int, list[tuple[float, float, float, float, float]]] = {}
+    # All curves' cuts at once: clipped to the curve, sorted, duplicates and cuts
+    # closer than MERGE_TOL to the previous one dropped, the last one on the end.
+    sizes = np.array([len(c) for c in cuts])
+    owner = np.repeat(np.arange(n), sizes)
+    t0 = np.array([c.t0 for c in curves], dtype=float)
+    t1 = np.array([c.t1 for c in curves], dtype=float)
+    vals = np.clip(np.array([v for c in cuts for v in c], dtype=float), t0[owner], t1[owner])
+    order = np.lexsort((vals, owner))
+    vals, owner = vals[order], owner[order]
+    first = np.ones(len(vals), dtype=bool)
+    first[1:] = owner[1:] != owner[:-1]
+    distinct = first.copy()
+    distinct[1:] |= vals[1:] != vals[:-1]
+    vals, owner, first = vals[distinct], owner[distinct], first[distinct]
+    keep = first.copy()
+    keep[1:] |= np.diff(vals) > MERGE_TOL
+    vals, owner = vals[keep], owner[keep]
+    last = np.ones(len(vals), dtype=bool)
+    last[:-1] = owner[1:] != owner[:-1]
+    vals[last] = t1[owner[last]]
+    # Consecutive cuts of one curve bound a piece.
+    inner = np.flatnonzero(~last)
+    pk, pa, pb = owner[inner], vals[inner], vals[inner + 1]
+    # Pieces of coincident arcs: keep one of each shared piece, in order.
+    drop = np.zeros(len(pk), dtype=bool)
     same_circle = TANGENT_TOL * scale
-    for k, (curve, params) in enumerate(zip(curves, cuts)):
-        ts = np.unique(np.clip(np.array(params), curve.t0, curve.t1))
-        keep = np.concatenate([[True], np.diff(ts) > MERGE_TOL])
-        ts = ts[keep]
-        if len(ts) == 1:
+    for grouped in members.values():
+        at = np.flatnonzero(np.isin(pk, grouped))
+        if len(at) < 2:
             continue
-        ts[-1] = curve.t1
-        group = coincident.get(k)
-        for ta, tb in zip(ts[:-1], ts[1:]):
-            if group is not None and isinstance(curve, Arc):
-                me = (curve.center[0], curve.center[1], curve.radius, 0.5 * (ta + tb), tb - ta)
-                seen = kept.setdefault(group, [])
-                if any(_same_arc_piece(me, other, same_circle) for other in seen):
-                    continue  # the same piece of a coincident arc
-                seen.append(me)
-            pieces.append(Piece(curve, float(ta), float(tb)))
-    return pieces
-
-
-def _same_arc_piece(
-    a: tuple[float, float, float, float, float],
-    b: tuple[float, float, float, float, float],
-    same_circle: float,
-) -> bool:
-    """Whether two arc pieces (centre, radius, mid angle, span) are one piece of one circle."""
-    if any(abs(a[k] - b[k]) > same_circle for k in range(3)):
-        return False
-    dmid = abs((a[3] - b[3] + math.pi) % TWO_PI - math.pi)
-    return dmid < SAME_PIECE_ANGLE and abs(a[4] - b[4]) < SAME_PIECE_ANGLE
+        group_arcs = [c for k in pk[at].tolist() if isinstance(c := curves[k], Arc)]
+        cen = np.array([c.center for c in group_arcs])
+        rad = np.array([c.radius for c in group_arcs])
+        mid = 0.5 * (pa[at] + pb[at])
+        span = pb[at] - pa[at]
+        same = (
+            (np.abs(cen[:, None, 0] - cen[None, :, 0]) <= same_circle)
+            & (np.abs(cen[:, None, 1] - cen[None, :, 1]) <= same_circle)
+            & (np.abs(rad[:, None] - rad[None, :]) <= same_circle)
+            & (
+                np.abs(np.mod(mid[:, None] - mid[None, :] + math.pi, TWO_PI) - math.pi)
+                < SAME_PIECE_ANGLE
+            )
+            & (np.abs(span[:, None] - span[None, :]) < SAME_PIECE_ANGLE)
+        )
+        seen = np.zeros(len(at), dtype=bool)
+        for i in range(len(at)):
+            if (same[i] & seen).any():
+                drop[at[i]] = True  # the same piece of a coincident arc
+            else:
+                seen[i] = True
+    return [
+        Piece(curves[k], ta, tb)
+        for k, ta, tb, d in zip(pk.tolist(), pa.tolist(), pb.tolist(), drop.tolist())
+        if not d
+    ]

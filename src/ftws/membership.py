@@ -123,12 +123,12 @@ def locked_configurations(
 
 
 def _cos_roots(phi: Array, c: Array) -> Array:
-    """Solutions ``theta`` of ``cos(theta - phi) = c``, shape (N, 2), NaN where none."""
+    """Solutions ``theta`` of ``cos(theta - phi) = c``, shape ``c.shape + (2,)``, NaN where none."""
     with np.errstate(invalid="ignore"):
         ok = np.isfinite(c) & (np.abs(c) <= 1.0)
         d = np.arccos(np.clip(np.where(ok, c, 0.0), -1.0, 1.0))
     roots = np.stack([phi + d, phi - d], axis=-1)
-    return np.where(ok[:, None], roots, np.nan)
+    return np.where(ok[..., None], roots, np.nan)
 
 
 def _safe_div(num: Array, den: Array) -> Array:
@@ -142,50 +142,57 @@ def _breakpoints(links: Sequence[float], points: Array, locked: int, ranges: Ran
     px, py = points[:, 0], points[:, 1]
     r = np.hypot(px, py)
     phix = np.arctan2(py, px)
-    out: list[Array] = []
+    phis: list[Array] = []
+    cs: list[Array] = []
+
+    def add(phi: Array, c: Array) -> None:
+        phis.append(np.broadcast_to(phi, r.shape))
+        cs.append(c)
 
     def limit_ends(joint: int) -> tuple[float, ...]:
         return ranges[joint - 1].ends()
 
     if locked == 1:
         for reach in {l2 + l3, abs(l2 - l3)}:
-            out.append(_cos_roots(phix, _safe_div(r * r + l1 * l1 - reach * reach, 2 * l1 * r)))
+            add(phix, _safe_div(r * r + l1 * l1 - reach * reach, 2 * l1 * r))
         for b in limit_ends(2):
             w = complex(l1 + l2 * np.cos(b), l2 * np.sin(b))
             c = _safe_div(r * r + abs(w) ** 2 - l3 * l3, 2 * r * abs(w))
-            out.append(_cos_roots(phix - np.angle(w), c))
+            add(phix - np.angle(w), c)
         for b in limit_ends(3):
             rho2 = l2 * l2 + l3 * l3 + 2 * l2 * l3 * np.cos(b)
-            out.append(_cos_roots(phix, _safe_div(r * r + l1 * l1 - rho2, 2 * l1 * r)))
+            add(phix, _safe_div(r * r + l1 * l1 - rho2, 2 * l1 * r))
     elif locked == 2:
         zero = np.zeros_like(r)
         for s in (r + l3, np.abs(r - l3)):
-            out.append(_cos_roots(zero, (s * s - l1 * l1 - l2 * l2) / (2 * l1 * l2)))
+            add(zero, (s * s - l1 * l1 - l2 * l2) / (2 * l1 * l2))
         for b in limit_ends(1):
             yx, yy = px - l1 * np.cos(b), py - l1 * np.sin(b)
             ry = np.hypot(yx, yy)
             c = _safe_div(ry * ry + l2 * l2 - l3 * l3, 2 * l2 * ry)
-            out.append(_cos_roots(np.arctan2(yy, yx) - b, c))
+            add(np.arctan2(yy, yx) - b, c)
         for b in limit_ends(3):
             v = complex(l2 + l3 * np.cos(b), l3 * np.sin(b))
             if abs(v) > 0:
                 c = (r * r - l1 * l1 - abs(v) ** 2) / (2 * l1 * abs(v))
-                out.append(_cos_roots(np.full_like(r, -np.angle(v)), c))
+                add(np.full_like(r, -np.angle(v)), c)
     else:
         zero = np.zeros_like(r)
         for t in (r + l1, np.abs(r - l1)):
-            out.append(_cos_roots(zero, (t * t - l2 * l2 - l3 * l3) / (2 * l2 * l3)))
+            add(zero, (t * t - l2 * l2 - l3 * l3) / (2 * l2 * l3))
         for b in limit_ends(1):
             ry2 = (px - l1 * np.cos(b)) ** 2 + (py - l1 * np.sin(b)) ** 2
-            out.append(_cos_roots(zero, (ry2 - l2 * l2 - l3 * l3) / (2 * l2 * l3)))
+            add(zero, (ry2 - l2 * l2 - l3 * l3) / (2 * l2 * l3))
         for b in limit_ends(2):
             w = complex(l1 + l2 * np.cos(b), l2 * np.sin(b))
             if abs(w) > 0:
                 c = (r * r - abs(w) ** 2 - l3 * l3) / (2 * l3 * abs(w))
-                out.append(_cos_roots(np.full_like(r, np.angle(w) - b), c))
-    if not out:
+                add(np.full_like(r, np.angle(w) - b), c)
+    if not cs:
         return np.empty((len(points), 0))
-    return np.concatenate(out, axis=1)
+    # One root computation for every breakpoint family: (N, m) -> (N, 2 m).
+    roots = _cos_roots(np.stack(phis, axis=1), np.stack(cs, axis=1))
+    return roots.reshape(len(points), -1)
 
 
 def _quantified(
@@ -219,6 +226,8 @@ def _subintervals(
     n = len(pts)
     u = np.concatenate([np.zeros((n, 1)), u, np.full((n, 1), span)], axis=1)
     u.sort(axis=1)  # NaN sorts last
+    # Columns past the most breakpoints any point has are NaN everywhere: drop them.
+    u = u[:, : max(2, int(np.isfinite(u).sum(axis=1).max()))]
     lo, hi = u[:, :-1], u[:, 1:]
     valid = np.isfinite(lo) & np.isfinite(hi)
     sample = np.where(valid, lo + GOLDEN * (hi - lo), 0.0)

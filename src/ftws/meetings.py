@@ -31,6 +31,8 @@ from .curves import Arc, Curve, ParamCurve
 from .tolerances import (
     ANGLE_TOL,
     ARC_COARSE_ERROR,
+    CHORD_BLOCK,
+    CHORD_BOX_SLACK,
     CURVE_COARSE_ERROR,
     HIT_PARAM_TOL,
     JUNCTION_TOL,
@@ -187,6 +189,35 @@ def curve_curve_params(a: Curve, b: Curve, scale: float) -> list[tuple[float, fl
     return out
 
 
+def _chord_pairs(p0: Array, p1: Array, eps: float) -> tuple[IntArray, IntArray]:
+    """Index pairs ``i < j - 1`` of chords ``p0 -> p1`` whose boxes (grown by ``eps``) overlap.
+
+    Every pair of non-adjacent chords that can cross, in the order of
+    ``np.triu_indices(m, 2)``, found block by block: only blocks of
+    CHORD_BLOCK chords whose boxes overlap are paired up, so a curve that
+    does not come back on itself costs O(m) pairs, not O(m**2).
+    """
+    m = len(p0)
+    lo = np.minimum(p0, p1) - eps
+    hi = np.maximum(p0, p1) + eps
+    size = CHORD_BLOCK
+    starts = np.arange(0, m, size)
+    blo = np.minimum.reduceat(lo, starts, axis=0)
+    bhi = np.maximum.reduceat(hi, starts, axis=0)
+    bi, bj = np.triu_indices(len(starts))
+    near = np.all((blo[bi] <= bhi[bj]) & (blo[bj] <= bhi[bi]), axis=1)
+    bi, bj = bi[near], bj[near]
+    oi, oj = np.divmod(np.arange(size * size), size)
+    i = (starts[bi][:, None] + oi[None]).ravel()
+    j = (starts[bj][:, None] + oj[None]).ravel()
+    keep = (j < m) & (j >= i + 2)
+    i, j = i[keep], j[keep]
+    keep = np.all((lo[i] <= hi[j]) & (lo[j] <= hi[i]), axis=1)
+    i, j = i[keep], j[keep]
+    order = np.lexsort((j, i))
+    return i[order], j[order]
+
+
 def self_crossing_params(a: ParamCurve, scale: float) -> list[float]:
     """Parameters where a curve crosses itself (both of each pair).
 
@@ -199,7 +230,7 @@ def self_crossing_params(a: ParamCurve, scale: float) -> list[float]:
     if m < 3:
         return []
     d = p1 - p0
-    i, j = np.triu_indices(m, 2)
+    i, j = _chord_pairs(p0, p1, CHORD_BOX_SLACK * scale)
     r, q = d[i], d[j]
     w = p0[j] - p0[i]
     den = r[:, 0] * q[:, 1] - r[:, 1] * q[:, 0]

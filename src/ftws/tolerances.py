@@ -46,6 +46,7 @@ __all__ = [
     "CURVE_COARSE_ERROR",
     "SELF_COARSE_ERROR",
     "ARC_COARSE_ERROR",
+    "CHORD_BOX_SLACK",
     "TOUCH_SEED_TOL",
     "PIN_FK_TOL",
     "NEWTON_TOL",
@@ -95,6 +96,7 @@ __all__ = [
     "CHECK_SAMPLES",
     "REFINE_STEPS",
     "DENSE_PAIRS",
+    "CHORD_BLOCK",
     "BISECT_STEPS",
     "COPY_SAMPLES",
     "COPY_BISECT_STEPS",
@@ -165,6 +167,8 @@ CURVE_COARSE_ERROR = 2e-3
 SELF_COARSE_ERROR = 1e-4
 #: Chord error of the coarse samples seeding curve-arc meeting points.
 ARC_COARSE_ERROR = 1e-3
+#: Chord boxes grow by this when pairing chords for self-crossings (no rounding loses a pair).
+CHORD_BOX_SLACK = 1e-9
 #: A local minimum of a curve's distance to a circle below this seeds a tangency search.
 TOUCH_SEED_TOL = 1e-2
 #: A pinned self-motion crossing must still reach the point within this.
@@ -267,6 +271,8 @@ CHECK_SAMPLES = 9
 REFINE_STEPS = 5
 #: Up to this many pieces, close pairs are found from the full distance matrix.
 DENSE_PAIRS = 200
+#: Chords per block when pairing chords whose boxes overlap (self-crossing search).
+CHORD_BLOCK = 32
 #: Bisection steps locating a change of the two-sided test along a piece.
 BISECT_STEPS = 40
 #: Points of a non-circular candidate checked against the arcs for retraced stretches.

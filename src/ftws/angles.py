@@ -10,7 +10,7 @@ import numpy.typing as npt
 
 from .tolerances import LIMITS_ROUNDING, TWO_PI
 
-__all__ = ["JointLimits", "wrap_angle", "interval_offset", "in_interval"]
+__all__ = ["JointLimits", "wrap_angle", "interval_offset", "angle_offset", "in_interval"]
 
 
 def wrap_angle(q: npt.ArrayLike) -> npt.NDArray[np.float64]:
@@ -34,6 +34,19 @@ def interval_offset(q: npt.ArrayLike, lower: npt.ArrayLike) -> npt.NDArray[np.fl
     True
     """
     return np.mod(np.asarray(q, dtype=float) - np.asarray(lower, dtype=float), TWO_PI)
+
+
+def angle_offset(q: float, lower: float) -> float:
+    """:func:`interval_offset` of one angle, in plain Python (no numpy call per value).
+
+    Python's ``%`` on floats is numpy's ``mod``: the two give the same float.
+
+    Examples
+    --------
+    >>> angle_offset(-np.pi / 2, np.pi / 2) == float(interval_offset(-np.pi / 2, np.pi / 2))
+    True
+    """
+    return (float(q) - float(lower)) % TWO_PI
 
 
 def in_interval(q: npt.ArrayLike, lower: float, span: float) -> npt.NDArray[np.bool_]:

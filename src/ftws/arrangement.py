@@ -247,8 +247,12 @@ def split_into_pieces(
     # Pieces of coincident arcs: keep one of each shared piece, in order.
     drop = np.zeros(len(pk), dtype=bool)
     same_circle = TANGENT_TOL * scale
-    for grouped in members.values():
-        at = np.flatnonzero(np.isin(pk, grouped))
+    group_of = np.full(n, -1)
+    for k, g in coincident.items():
+        group_of[k] = g
+    piece_group = group_of[pk]
+    for g in members:
+        at = np.flatnonzero(piece_group == g)
         if len(at) < 2:
             continue
         group_arcs = [c for k in pk[at].tolist() if isinstance(c := curves[k], Arc)]

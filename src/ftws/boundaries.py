@@ -35,7 +35,7 @@ from collections.abc import Callable, Sequence
 import numpy as np
 import numpy.typing as npt
 
-from .angles import in_interval
+from .angles import angle_offset, in_interval
 from .arrangement import Arc, Curve, ParamCurve, without_arc_copies
 from .kinematics import forward_kinematics
 from .names import JOINTS, PRE_FAILURE, locked_joint
@@ -69,7 +69,8 @@ _SINGULAR = (0.0, _PI)
 
 
 def _in_range(value: float, lim: JointLimits) -> bool:
-    return bool(in_interval(value, lim.lower, lim.span))
+    # in_interval on one float, in plain Python (this runs for every candidate).
+    return lim.span >= TWO_PI or angle_offset(value, lim.lower) <= lim.span
 
 
 def _arc(

@@ -26,7 +26,7 @@ from collections.abc import Callable, Sequence
 import numpy as np
 import numpy.typing as npt
 
-from .angles import interval_offset
+from .angles import angle_offset
 from .curves import Arc, Curve, ParamCurve
 from .tolerances import (
     ANGLE_TOL,
@@ -107,13 +107,13 @@ def _arc_arc_params(a: Arc, b: Arc, scale: float) -> list[tuple[float, float]]:
 
 
 def _on_arc(arc: Arc, t: float, slack: float = ANGLE_TOL) -> bool:
-    u = float(interval_offset(t, arc.phi0))
+    u = angle_offset(t, arc.phi0)
     return u <= arc.span + slack or u >= TWO_PI - slack
 
 
 def _to_param(arc: Arc, t: float) -> float:
     """Map an angle onto ``[t0, t1]`` of the arc (clamped to the nearer end when off it)."""
-    u = float(interval_offset(t, arc.phi0))
+    u = angle_offset(t, arc.phi0)
     if u > arc.span and u - arc.span > TWO_PI - u:
         u = 0.0  # just before the start
     return arc.phi0 + min(u, arc.span)

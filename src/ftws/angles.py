@@ -33,7 +33,15 @@ def interval_offset(q: npt.ArrayLike, lower: npt.ArrayLike) -> npt.NDArray[np.fl
     >>> float(interval_offset(-np.pi / 2, np.pi / 2)) == np.pi
     True
     """
-    return np.mod(np.asarray(q, dtype=float) - np.asarray(lower, dtype=float), TWO_PI)
+    u = np.asarray(q, dtype=float) - np.asarray(lower, dtype=float)
+    finite = np.isfinite(u)
+    if u.ndim == 0 or finite.all():
+        return np.mod(u, TWO_PI)
+    # np.mod is about ten times slower on NaN (often half of a breakpoint array):
+    # reduce the finite entries only; the others stay NaN, as np.mod leaves them.
+    out = np.full(u.shape, np.nan)
+    out[finite] = np.mod(u[finite], TWO_PI)
+    return out
 
 
 def angle_offset(q: float, lower: float) -> float:

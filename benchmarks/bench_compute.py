@@ -20,6 +20,11 @@ areas over every case (the mathematics must not move: rounding only).
 
     python benchmarks/bench_compute.py [--baseline 1fb9e85] [--runs 15] [--robots 20]
         [--physical-robots 60] [--grid 256] [--samples 721] [--optimize] [--no-baseline]
+        [--cpu] [--only fixed,free,phys,process]
+
+``--cpu`` times the compute calls by the worker's process CPU time instead
+of wall time (steadier when other jobs share the cores); ``--only`` runs a
+subset of the rows.
 """
 
 from __future__ import annotations
@@ -131,12 +136,13 @@ def worker() -> None:
         if req["op"] == "compute":
             c = req["robot"]
             robot = Robot.from_degrees(c["links"], c["artificial"], c["physical"], c["failures"])
+            clock = time.process_time if req.get("cpu") else time.perf_counter
             times = []
             for _ in range(req["runs"]):
                 clear_cache()
-                t = time.perf_counter()
+                t = clock()
                 ws = ftws.compute_robot(robot)
-                times.append(time.perf_counter() - t)
+                times.append(clock() - t)
             reply = {
                 "times": times,
                 "areas": {n: ws.area(n) for n in ws.regions},
@@ -275,6 +281,12 @@ def main() -> None:
     parser.add_argument("--grid", type=int, default=256, help="reference grid (0: skip)")
     parser.add_argument("--samples", type=int, default=721, help="reference angles per joint")
     parser.add_argument("--optimize", action="store_true", help="add ftws optimize rows")
+    parser.add_argument(
+        "--cpu", action="store_true", help="time compute calls by process CPU time, not wall"
+    )
+    parser.add_argument(
+        "--only", default="", help="comma-separated rows to run: fixed,free,phys,process"
+    )
     parser.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.worker:
@@ -301,10 +313,13 @@ def main() -> None:
     worst_area = 0.0
     fixed_fig1: list[float] = []
     try:
-        for name in ("fig1", "fig2a", "b170", "kinova"):
+        only = set(args.only.split(",")) if args.only else {"fixed", "free", "phys", "process"}
+        for name in ("fig1", "fig2a", "b170", "kinova") if "fixed" in only else ():
             for w in workers:  # warm-up
                 w.ask(op="compute", robot=cases[name], runs=1)
-            res = _interleaved(workers, args.runs, op="compute", robot=cases[name], runs=1)
+            res = _interleaved(
+                workers, args.runs, op="compute", robot=cases[name], runs=1, cpu=args.cpu
+            )
             meds = [statistics.median(r["times"]) for r in res]
             if name == "fig1":
                 fixed_fig1 = meds
@@ -322,13 +337,17 @@ def main() -> None:
             ("free", args.robots, "random robots, no physical limits"),
             ("phys", args.physical_robots, "random robots with physical limits"),
         ):
+            if prefix not in only:
+                continue
             per: list[list[float]] = [[] for _ in workers]
             fallbacks = [0 for _ in workers]
             for k in range(n):
                 robot = cases[f"{prefix}{k}"]
                 for w in workers:
                     w.ask(op="compute", robot=robot, runs=1)  # warm-up
-                res = _interleaved(workers, args.robot_runs, op="compute", robot=robot, runs=1)
+                res = _interleaved(
+                    workers, args.robot_runs, op="compute", robot=robot, runs=1, cpu=args.cpu
+                )
                 for j, r in enumerate(res):
                     per[j].append(statistics.median(r["times"]))
                     fallbacks[j] += bool(r["fallback"])
@@ -352,12 +371,16 @@ def main() -> None:
             w.close()
         workers = []
         for cmd, title in (
-            (["-c", "import ftws"], "python -c 'import ftws' (process, wall)"),
-            (
-                ["-c", "import sys; from ftws.cli import main; sys.exit(main(sys.argv[1:]))"]
-                + CLI_ARGS,
-                "ftws compute --links 1 2 1 --artificial ... (process, wall)",
-            ),
+            ()
+            if "process" not in only
+            else (
+                (["-c", "import ftws"], "python -c 'import ftws' (process, wall)"),
+                (
+                    ["-c", "import sys; from ftws.cli import main; sys.exit(main(sys.argv[1:]))"]
+                    + CLI_ARGS,
+                    "ftws compute --links 1 2 1 --artificial ... (process, wall)",
+                ),
+            )
         ):
             times = _process_times(srcs, cmd, args.process_runs)
             rows.append((title, [_fmt_time(statistics.median(t)) for t in times]))
@@ -410,7 +433,8 @@ def main() -> None:
     cols = [f"{lab:>{cw}s}" for lab in labels]
     load = os.getloadavg()
     print(
-        f"ftws.compute, cold cache, medians of {args.runs} interleaved runs per fixed case and "
+        f"ftws.compute ({'process CPU' if args.cpu else 'wall'} time), cold cache, medians of "
+        f"{args.runs} interleaved runs per fixed case and "
         f"{args.robot_runs} per random robot (seed {SEED}); load average "
         f"{load[0]:.2f} ({os.cpu_count()} cores)"
     )

@@ -119,9 +119,8 @@ def _to_param(arc: Arc, t: float) -> float:
     return arc.phi0 + min(u, arc.span)
 
 
-def _nearest_on_polyline(points: Array, poly: Array) -> Array:
-    """Distance from each point to a polyline, shape (N,)."""
-    a0, a1 = poly[:-1], poly[1:]
+def _nearest_on_segments(points: Array, a0: Array, a1: Array) -> Array:
+    """Distance from each point to the nearest of the segments ``a0 -> a1``, shape (N,)."""
     d = a1 - a0
     len2 = np.einsum("ij,ij->i", d, d)
     rel = points[:, None, :] - a0[None]
@@ -166,9 +165,21 @@ def curve_curve_params(a: Curve, b: Curve, scale: float) -> list[tuple[float, fl
     # Cheap rejection: bounding boxes apart.
     if (pa.min(0) > pb.max(0) + 2 * coarse).any() or (pb.min(0) > pa.max(0) + 2 * coarse).any():
         return []
-    dist = _nearest_on_polyline(pa, pb)
     step = float(np.hypot(*np.diff(pa, axis=0).T).max()) if len(pa) > 1 else 0.0
-    near = dist < 2 * coarse + 0.5 * step
+    reach = 2 * coarse + 0.5 * step
+    # Only points of a within `reach` of b's box can be near b, and only segments
+    # of b within `reach` of a's box can be nearer than `reach` to a point of a:
+    # the others keep an infinite distance (a near point's far neighbours stay
+    # farther than it, so the seeds are the same).
+    lo_b, hi_b = pb.min(0) - reach, pb.max(0) + reach
+    points = np.flatnonzero(np.all((pa >= lo_b) & (pa <= hi_b), axis=1))
+    s0, s1 = pb[:-1], pb[1:]
+    lo_a, hi_a = pa.min(0) - reach, pa.max(0) + reach
+    segs = np.all((np.maximum(s0, s1) >= lo_a) & (np.minimum(s0, s1) <= hi_a), axis=1)
+    dist = np.full(len(pa), np.inf)
+    if len(points) and segs.any():
+        dist[points] = _nearest_on_segments(pa[points], s0[segs], s1[segs])
+    near = dist < reach
     left = np.concatenate([[np.inf], dist[:-1]])
     right = np.concatenate([dist[1:], [np.inf]])
     seeds = np.flatnonzero(near & (dist <= left) & (dist <= right))

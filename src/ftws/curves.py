@@ -121,15 +121,18 @@ class Arc:
     def point(self, t: npt.ArrayLike) -> Array:
         """Points at parameters ``t`` (angles, radians), shape ``t.shape + (2,)``."""
         t = np.asarray(t, dtype=float)
-        return np.stack(
-            [self.center[0] + self.radius * np.cos(t), self.center[1] + self.radius * np.sin(t)],
-            axis=-1,
-        )
+        out = np.empty(t.shape + (2,))
+        out[..., 0] = self.center[0] + self.radius * np.cos(t)
+        out[..., 1] = self.center[1] + self.radius * np.sin(t)
+        return out
 
     def tangent(self, t: npt.ArrayLike) -> Array:
         """Derivative ``d point / dt``."""
         t = np.asarray(t, dtype=float)
-        return self.radius * np.stack([-np.sin(t), np.cos(t)], axis=-1)
+        out = np.empty(t.shape + (2,))
+        out[..., 0] = self.radius * -np.sin(t)
+        out[..., 1] = self.radius * np.cos(t)
+        return out
 
     def point_and_tangent(self, t: Array) -> tuple[Array, Array]:
         """:meth:`point` and :meth:`tangent` at parameters ``t``."""
@@ -236,7 +239,7 @@ class ParamCurve:
         """Samples of the whole curve and their points, within ``max_error`` (cached)."""
         key = f"coarse:{max_error!r}:{self.t0!r}:{self.t1!r}"
         if key not in self._cache:
-            ts, pts = self.sampled_points(self.t0, self.t1, max_error)
+            ts, pts = self.sampled_points(self.t0, self.t1, max_error, remember=True)
             self._cache[key] = np.concatenate([ts[:, None], pts], axis=1)
         data = self._cache[key]
         return data[:, 0], data[:, 1:]
@@ -245,20 +248,50 @@ class ParamCurve:
         """Parameters from ``ta`` to ``tb``, refined until chords deviate at most ``max_error``."""
         return self.sampled_points(ta, tb, max_error)[0]
 
-    def sampled_points(self, ta: float, tb: float, max_error: float) -> tuple[Array, Array]:
+    def _remembered_points(self, t: Array) -> Array:
+        """``point(t)``, reusing the points :meth:`sampled_points` evaluated before.
+
+        A coarser sampling of the same range tests a subtree of the chords of a
+        finer one, so its points and mid-points were all evaluated already.
+        """
+        memo = self._cache.get("points")
+        if memo is None:
+            pts = self.point(t)
+            order = np.argsort(t, kind="stable")
+            self._cache["points"] = np.concatenate([t[order, None], pts[order]], axis=1)
+            return pts
+        known_t, known_p = memo[:, 0], memo[:, 1:]
+        at = np.minimum(np.searchsorted(known_t, t), len(known_t) - 1)
+        hit = known_t[at] == t
+        if hit.all():
+            return known_p[at]
+        out = np.empty(t.shape + (2,))
+        out[hit] = known_p[at[hit]]
+        miss = ~hit
+        out[miss] = self.point(t[miss])
+        both = np.concatenate([memo, np.concatenate([t[miss, None], out[miss]], axis=1)])
+        self._cache["points"] = both[np.argsort(both[:, 0], kind="stable")]
+        return out
+
+    def sampled_points(
+        self, ta: float, tb: float, max_error: float, remember: bool = False
+    ) -> tuple[Array, Array]:
         """:meth:`samples` and the points there, shape (M,) and (M, 2).
 
         Each round halves the chords that deviate too much; only the new
         chords are tested again (the others keep their verdict), so every
-        parameter is evaluated once.
+        parameter is evaluated once. With ``remember``, points are kept on the
+        curve and reused by the next remembering call (the coarse samplings of
+        the intersection search, at three tolerances over the whole curve).
         """
+        point = self._remembered_points if remember else self.point
         ts = np.linspace(ta, tb, CURVE_START_SAMPLES)
-        pts = self.point(ts)
+        pts = point(ts)
         # Chords still to test: their start indices into ts.
         todo = np.arange(len(ts) - 1)
         for _ in range(CURVE_REFINE_ROUNDS):
             mid = 0.5 * (ts[todo] + ts[todo + 1])
-            pm = self.point(mid)
+            pm = point(mid)
             p0, p1 = pts[todo], pts[todo + 1]
             chord = p1 - p0
             length = np.hypot(chord[:, 0], chord[:, 1])

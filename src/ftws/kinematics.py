@@ -25,8 +25,8 @@ Links = Sequence[float] | npt.NDArray[np.floating]
 
 
 def _links(links: Links) -> tuple[float, float, float]:
-    l1, l2, l3 = (float(v) for v in links)
-    return l1, l2, l3
+    l1, l2, l3 = links
+    return float(l1), float(l2), float(l3)
 
 
 def forward_kinematics(links: Links, q: npt.ArrayLike) -> Array:
@@ -53,9 +53,11 @@ def forward_kinematics(links: Links, q: npt.ArrayLike) -> Array:
     a1 = q[..., 0]
     a2 = a1 + q[..., 1]
     a3 = a2 + q[..., 2]
-    x = l1 * np.cos(a1) + l2 * np.cos(a2) + l3 * np.cos(a3)
-    y = l1 * np.sin(a1) + l2 * np.sin(a2) + l3 * np.sin(a3)
-    return np.stack([x, y], axis=-1)
+    # Written into one array (np.stack costs more than the arithmetic on small batches).
+    out = np.empty(q.shape[:-1] + (2,))
+    out[..., 0] = l1 * np.cos(a1) + l2 * np.cos(a2) + l3 * np.cos(a3)
+    out[..., 1] = l1 * np.sin(a1) + l2 * np.sin(a2) + l3 * np.sin(a3)
+    return out
 
 
 def joint_positions(links: Links, q: npt.ArrayLike) -> Array:

@@ -19,7 +19,8 @@ The table ends with the largest relative difference between the two commits'
 areas over every case (the mathematics must not move: rounding only).
 
     python benchmarks/bench_compute.py [--baseline 1fb9e85] [--runs 15] [--robots 20]
-        [--physical-robots 60] [--grid 256] [--samples 721] [--optimize] [--no-baseline]
+        [--physical-robots 60] [--grid 256] [--samples 721] [--optimize] [--optimize-physical]
+        [--no-baseline]
         [--cpu] [--only fixed,free,phys,process]
 
 ``--cpu`` times the compute calls by the worker's process CPU time instead
@@ -280,7 +281,12 @@ def main() -> None:
     parser.add_argument("--process-runs", type=int, default=7, help="runs per process row")
     parser.add_argument("--grid", type=int, default=256, help="reference grid (0: skip)")
     parser.add_argument("--samples", type=int, default=721, help="reference angles per joint")
-    parser.add_argument("--optimize", action="store_true", help="add ftws optimize rows")
+    parser.add_argument("--optimize", action="store_true", help="add ftws optimize --links 1 1 1")
+    parser.add_argument(
+        "--optimize-physical",
+        action="store_true",
+        help="also optimise the Kinova arm with its physical limits (minutes on the baseline)",
+    )
     parser.add_argument(
         "--cpu", action="store_true", help="time compute calls by process CPU time, not wall"
     )
@@ -385,15 +391,13 @@ def main() -> None:
             times = _process_times(srcs, cmd, args.process_runs)
             rows.append((title, [_fmt_time(statistics.median(t)) for t in times]))
 
-        if args.optimize:
+        runs = [(dict(links=[1, 1, 1]), "ftws optimize --links 1 1 1")] if args.optimize else []
+        if args.optimize_physical:
+            kinova = dict(links=list(KINOVA["links"]), physical=KINOVA["physical"])
+            runs.append((kinova, "optimize, Kinova arm with its physical limits"))
+        if runs:
             workers = [Worker(s) for s in srcs]
-            for kwargs, title in (
-                (dict(links=[1, 1, 1]), "ftws optimize --links 1 1 1"),
-                (
-                    dict(links=list(KINOVA["links"]), physical=KINOVA["physical"]),
-                    "optimize, Kinova arm with its physical limits",
-                ),
-            ):
+            for kwargs, title in runs:
                 res = _interleaved(workers, 1, op="optimize", kwargs=kwargs)
                 rows.append(
                     (

@@ -361,44 +361,52 @@ def _roots_and_minima(
     frac = np.arange(1, SECTIONS + 1) / (SECTIONS + 1)
     rows = np.arange(n_m)
     for step in range(max(ROOT_ITERS, TOUCH_SEARCH_ITERS)):
-        den = ghi - glo
-        t = np.where(
-            den != 0, (lo * ghi - hi * glo) / np.where(den != 0, den, 1.0), 0.5 * (lo + hi)
-        )
-        t = np.clip(t, np.minimum(lo, hi), np.maximum(lo, hi))
-        minimise = step < TOUCH_SEARCH_ITERS and n_m > 0
+        # Each part stops once it is done: the roots when every bracket is frozen
+        # (or after ROOT_ITERS), the minima after TOUCH_SEARCH_ITERS (the state of
+        # a finished part never changes).
+        rooting = n_r > 0 and step < ROOT_ITERS and not done.all()
+        minimise = n_m > 0 and step < TOUCH_SEARCH_ITERS
+        if not rooting and not minimise:
+            break
+        parts_t: list[Array] = []
+        parts_i: list[IntArray] = []
+        if rooting:
+            den = ghi - glo
+            t = np.where(
+                den != 0, (lo * ghi - hi * glo) / np.where(den != 0, den, 1.0), 0.5 * (lo + hi)
+            )
+            t = np.clip(t, np.minimum(lo, hi), np.maximum(lo, hi))
+            parts_t.append(t)
+            parts_i.append(ridx)
         if minimise:
             xs = mlo[:, None] + frac[None, :] * (mhi - mlo)[:, None]
-            gall = g(
-                np.concatenate([t, xs.ravel()]),
-                np.concatenate([ridx, np.repeat(idx_min, SECTIONS)]),
-            )
-        else:
-            gall = g(t, ridx)
-        gt = gall[:n_r]
-        same_lo = np.sign(gt) == np.sign(glo)
-        live = ~done
-        # Move the end on the side of the new point; halve the stale end's value (Illinois).
-        nlo = np.where(same_lo, t, lo)
-        nglo = np.where(same_lo, gt, glo)
-        nhi = np.where(same_lo, hi, t)
-        nghi = np.where(same_lo, ghi, gt)
-        nghi = np.where(same_lo & (side == 1), 0.5 * nghi, nghi)
-        nglo = np.where(~same_lo & (side == -1), 0.5 * nglo, nglo)
-        lo = np.where(live, nlo, lo)
-        hi = np.where(live, nhi, hi)
-        glo = np.where(live, nglo, glo)
-        ghi = np.where(live, nghi, ghi)
-        side = np.where(live, np.where(same_lo, 1, -1), side)
-        done |= (np.abs(hi - lo) < ROOT_PARAM_TOL) | (gt == 0)
+            parts_t.append(xs.ravel())
+            parts_i.append(np.repeat(idx_min, SECTIONS))
+        gall = g(np.concatenate(parts_t), np.concatenate(parts_i))
+        if rooting:
+            gt = gall[:n_r]
+            same_lo = np.sign(gt) == np.sign(glo)
+            live = ~done
+            # Move the end on the side of the new point; halve the stale end's value (Illinois).
+            nlo = np.where(same_lo, t, lo)
+            nglo = np.where(same_lo, gt, glo)
+            nhi = np.where(same_lo, hi, t)
+            nghi = np.where(same_lo, ghi, gt)
+            nghi = np.where(same_lo & (side == 1), 0.5 * nghi, nghi)
+            nglo = np.where(~same_lo & (side == -1), 0.5 * nglo, nglo)
+            lo = np.where(live, nlo, lo)
+            hi = np.where(live, nhi, hi)
+            glo = np.where(live, nglo, glo)
+            ghi = np.where(live, nghi, ghi)
+            side = np.where(live, np.where(same_lo, 1, -1), side)
+            done |= (np.abs(hi - lo) < ROOT_PARAM_TOL) | (gt == 0)
         if minimise:
             # Keep the two sub-intervals beside the smallest |g| (8 times narrower).
-            j = np.argmin(np.abs(gall[n_r:].reshape(n_m, SECTIONS)), axis=1)
+            gm = gall[n_r:] if rooting else gall
+            j = np.argmin(np.abs(gm.reshape(n_m, SECTIONS)), axis=1)
             nlo = np.where(j > 0, xs[rows, np.maximum(j - 1, 0)], mlo)
             mhi = np.where(j < SECTIONS - 1, xs[rows, np.minimum(j + 1, SECTIONS - 1)], mhi)
             mlo = nlo
-        elif done.all():
-            break
     roots = None
     if n_r:
         roots = (np.where(np.abs(glo) < np.abs(ghi), lo, hi), ridx)

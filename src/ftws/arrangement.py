@@ -61,6 +61,7 @@ __all__ = [
 ]
 
 Array = npt.NDArray[np.float64]
+IntArray = npt.NDArray[np.intp]
 __all__ += ["ConfigFunction", "ForwardMap"]
 
 
@@ -86,13 +87,24 @@ def without_arc_copies(curves: list[Curve], scale: float) -> list[Curve]:
     near = COPY_TOL * scale
     slack = near / np.maximum(rad, near)
 
-    def on_an_arc(pts: Array) -> npt.NDArray[np.bool_]:
-        rel = pts[:, None, :] - cen[None]
+    def on_an_arc(pts: Array, which: IntArray | slice = slice(None)) -> npt.NDArray[np.bool_]:
+        c, r, p0, sp, sl = cen[which], rad[which], phi0[which], span[which], slack[which]
+        rel = pts[:, None, :] - c[None]
         with np.errstate(invalid="ignore"):
-            on_circle = np.abs(np.hypot(rel[..., 0], rel[..., 1]) - rad[None]) <= near
+            on_circle = np.abs(np.hypot(rel[..., 0], rel[..., 1]) - r[None]) <= near
         ang = np.arctan2(rel[..., 1], rel[..., 0])
-        on_arc = interval_offset(ang + slack[None], phi0[None]) <= span[None] + 2 * slack[None]
+        on_arc = interval_offset(ang + sl[None], p0[None]) <= sp[None] + 2 * sl[None]
         return np.any(on_circle & on_arc, axis=1)
+
+    def circles_near(pts: Array) -> IntArray:
+        # The arcs whose circles pass within `near` of the box of pts: the only
+        # ones any of these points can lie on.
+        lo, hi = pts.min(axis=0), pts.max(axis=0)
+        nearest = np.clip(cen, lo, hi)
+        dmin = np.hypot(*(cen - nearest).T)
+        far = np.maximum(np.abs(cen - lo), np.abs(cen - hi))
+        dmax = np.hypot(*far.T)
+        return np.flatnonzero((rad >= dmin - near) & (rad <= dmax + near))
 
     out: list[Curve] = []
     for c in curves:
@@ -101,7 +113,11 @@ def without_arc_copies(curves: list[Curve], scale: float) -> list[Curve]:
             continue
         ts = np.linspace(c.t0, c.t1, COPY_SAMPLES)
         pts = c.point(ts)
-        on = on_an_arc(pts) & np.all(np.isfinite(pts), axis=1)
+        finite = np.all(np.isfinite(pts), axis=1)
+        if not finite.any():
+            out.append(c)
+            continue
+        on = on_an_arc(pts, circles_near(pts[finite])) & finite
         # A stretch is copied where two neighbouring samples lie on an arc (one
         # alone is a crossing or a touch, not a copy).
         run = on & (np.roll(on, 1) | np.roll(on, -1))
@@ -114,17 +130,12 @@ def without_arc_copies(curves: list[Curve], scale: float) -> list[Curve]:
             continue
 
         # Stretches off the copies: [start, stop) in sample indices.
-        stretches: list[tuple[int, int]] = []
-        k = 0
         n = len(ts)
-        while k < n:
-            if run[k]:
-                k += 1
-                continue
-            start = k
-            while k < n and not run[k]:
-                k += 1
-            stretches.append((start, k))
+        off = np.concatenate([[False], ~run, [False]]).astype(np.int8)
+        edges = np.diff(off)
+        stretches = list(
+            zip(np.flatnonzero(edges == 1).tolist(), np.flatnonzero(edges == -1).tolist())
+        )
         # Each inner end lies between a sample on an arc and one off it: locate
         # all of them together (the first point off the arc, from the on side).
         t_on: list[float] = []

@@ -448,10 +448,13 @@ def build_region(
     error = max_error
     exact = True
     checked = False
-    for _ in range(REFINE_STEPS):
+    fallback = True
+    for step in range(REFINE_STEPS):
         geometry, perimeter = polygons_from_boundary(boundary, membership, scale, error)
         agrees = abs(geometry.area - area) <= perimeter * error + AREA_ROUNDING * scale * scale
-        if agrees and boundary_is_closed(boundary, CLOSED_TOL * scale):
+        closed = boundary_is_closed(boundary, CLOSED_TOL * scale)
+        if agrees and closed:
+            fallback = False
             break
         if not checked:
             # First suspect a meeting point the splitter missed: cut the pieces
@@ -464,7 +467,14 @@ def build_region(
                 area = _green_area(boundary, scale)
                 continue
         error /= 10.0
-    else:
+        if not closed:
+            # No finer polygon can close the pieces (closure does not depend on
+            # the resolution): the remaining steps would only end in the fallback,
+            # so go there at the resolution they would reach.
+            for _ in range(step + 1, REFINE_STEPS):
+                error /= 10.0
+            break
+    if fallback:
         # The pieces' two-sided tests disagree with the faces they enclose (a
         # near-degenerate arrangement). Fall back on the whole arrangement: every
         # face of all candidate pieces is kept or dropped by the exact test, which

@@ -74,7 +74,7 @@ def locked_feasible(
     >>> locked_feasible([1, 1, 1], np.array([[3.0, 0.0]]), 1, np.array([[0.0, 0.5]]), free)
     array([[ True, False]])
     """
-    good, _ = locked_configurations(links, points, locked, theta, ranges)
+    good, _ = _locked_branches(links, points, locked, theta, ranges)
     return np.any(good, axis=-1)
 
 
@@ -84,6 +84,21 @@ def locked_configurations(
     """Both elbow solutions with ``q_locked = theta``: which lie in the ranges, and their ``q``.
 
     Returns ``good`` of shape (N, K, 2) and ``q`` of shape (N, K, 2, 3) (radians).
+    """
+    good, (qa, qb, ja, jb) = _locked_branches(links, points, locked, theta, ranges)
+    q = np.empty(qa.shape + (3,))
+    q[..., locked - 1] = theta[..., None]
+    q[..., ja - 1] = qa
+    q[..., jb - 1] = qb
+    return good, q
+
+
+def _locked_branches(
+    links: Sequence[float], points: Array, locked: int, theta: Array, ranges: Ranges
+) -> tuple[BoolArray, tuple[Array, Array, int, int]]:
+    """:func:`locked_configurations` without assembling ``q``: ``good`` and ``(qa, qb, ja, jb)``.
+
+    ``qa``, ``qb`` (N, K, 2) are the angles of the free joints ``ja`` and ``jb``.
     """
     l1, l2, l3 = (float(v) for v in links)
     x = np.broadcast_to(points[:, None, :], theta.shape + (2,))
@@ -115,11 +130,7 @@ def locked_configurations(
         raise ValueError(f"locked joint must be 1, 2 or 3, got {locked!r}")
     ra, rb = ranges[ja - 1], ranges[jb - 1]
     good = in_interval(qa, ra.lower, ra.span) & in_interval(qb, rb.lower, rb.span)
-    q = np.empty(qa.shape + (3,))
-    q[..., locked - 1] = theta[..., None]
-    q[..., ja - 1] = qa
-    q[..., jb - 1] = qb
-    return np.asarray(ok, dtype=bool)[..., None] & good, q
+    return np.asarray(ok, dtype=bool)[..., None] & good, (qa, qb, ja, jb)
 
 
 def _cos_roots(phi: Array, c: Array) -> Array:

@@ -152,8 +152,14 @@ def worker() -> None:
         elif req["op"] == "optimize":
             clear_cache()
             t = time.perf_counter()
+            c = time.process_time()
             res = ftws.optimize(**req["kwargs"])
-            reply = {"times": [time.perf_counter() - t], "area": float(res.area)}
+            reply = {
+                "times": [time.perf_counter() - t],
+                "cpu": time.process_time() - c,
+                "area": float(res.area),
+                "evaluations": int(res.evaluations),
+            }
         elif req["op"] == "reference":
             from ftws.reference import reference_grid
 
@@ -399,12 +405,10 @@ def main() -> None:
             workers = [Worker(s) for s in srcs]
             for kwargs, title in runs:
                 res = _interleaved(workers, 1, op="optimize", kwargs=kwargs)
-                rows.append(
-                    (
-                        f"{title} (one run; WF area)",
-                        [f"{_fmt_time(r['times'][0])} {r['area']:.5f}" for r in res],
-                    )
-                )
+                rows.append((f"{title} (one run, wall)", [_fmt_time(r["times"][0]) for r in res]))
+                rows.append((f"{title}: process CPU", [_fmt_time(r["cpu"]) for r in res]))
+                rows.append((f"{title}: WF area found", [f"{r['area']:.5f}   " for r in res]))
+                rows.append((f"{title}: evaluations", [f"{r['evaluations']:8d}   " for r in res]))
             for w in workers:
                 w.close()
             workers = []

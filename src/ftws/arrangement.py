@@ -195,6 +195,21 @@ def split_into_pieces(
         raise ValueError(f"groups must give one label per curve ({n}), got {len(label)}")
     coincident = arc_meetings(arcs, scale, arc_idx, cuts)
     near_boxes = curve_boxes_near(curves, scale)
+    # Meetings with arcs, for the curves that share a func (and so the arcs they
+    # must meet: those of other groups) together.
+    batches: dict[tuple[int, int], list[int]] = {}
+    for a, ca in enumerate(curves):
+        if isinstance(ca, ParamCurve):
+            batches.setdefault((id(ca.func), label[a]), []).append(a)
+    for (_, own), members_of in batches.items():
+        others = arc_idx if own < 0 else [k for k in arc_idx if label[k] != own]
+        other_arcs = [c for k in others if isinstance(c := curves[k], Arc)]
+        batch = [c for a in members_of if isinstance(c := curves[a], ParamCurve)]
+        for a, per_arc in zip(members_of, curve_arc_params(batch, other_arcs, scale)):
+            for k, hits in zip(others, per_arc):
+                for ta, tb in hits:
+                    cuts[a].append(ta)
+                    cuts[k].append(tb)
     for a in range(n):
         ca = curves[a]
         if not isinstance(ca, ParamCurve):
@@ -202,14 +217,6 @@ def split_into_pieces(
         own = label[a]
         if own < 0:
             cuts[a].extend(self_crossing_params(ca, scale))
-            others = arc_idx
-        else:
-            others = [k for k in arc_idx if label[k] != own]
-        other_arcs = [c for k in others if isinstance(c := curves[k], Arc)]
-        for k, hits in zip(others, curve_arc_params(ca, other_arcs, scale)):
-            for ta, tb in hits:
-                cuts[a].append(ta)
-                cuts[k].append(tb)
         for b in range(a + 1, n):
             cb = curves[b]
             if own >= 0 and label[b] == own:

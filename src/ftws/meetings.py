@@ -331,7 +331,7 @@ def _roots_and_minima(
     hi_min: Array,
     idx_min: IntArray,
     tol: float,
-) -> tuple[tuple[Array, IntArray] | None, tuple[Array, IntArray] | None]:
+) -> tuple[tuple[Array, IntArray] | None, tuple[Array, IntArray, IntArray] | None]:
     """Roots of ``g(t, idx)`` in sign-change brackets and its near-zero local minima, together.
 
     The roots by Illinois false position (up to ROOT_ITERS steps, each bracket
@@ -340,8 +340,8 @@ def _roots_and_minima(
     hi_min]`` (SECTIONS points each, keeping the two sub-intervals beside the
     smallest: ``8**-12``, finer than 40 golden-section steps), kept where
     ``|g| <= tol``. Every step evaluates ``g`` once for all brackets and
-    section points. Returns ``(t, idx)`` of the roots and of the minima (None
-    where there are none).
+    section points. Returns ``(t, idx)`` of the roots and ``(t, idx, which)``
+    of the minima kept (``which`` indexes ``lo_min``), None where there are none.
     """
     if brackets:
         lo = np.concatenate([b[0] for b in brackets]).astype(float)
@@ -414,47 +414,60 @@ def _roots_and_minima(
     if n_m:
         best = 0.5 * (mlo + mhi)
         near = np.abs(g(best, idx_min)) <= tol
-        minima = (best[near], idx_min[near])
+        minima = (best[near], idx_min[near], np.flatnonzero(near))
     return roots, minima
 
 
 def curve_arc_params(
-    a: ParamCurve, arcs: Sequence[Arc], scale: float
-) -> list[list[tuple[float, float]]]:
-    """Meeting points of a curve with each of several arcs, from exact signed distances.
+    curves: Sequence[ParamCurve], arcs: Sequence[Arc], scale: float
+) -> list[list[list[tuple[float, float]]]]:
+    """Meeting points of curves that share one ``func`` with each of several arcs.
 
     ``g(s) = |a(s) - centre| - radius`` is exact, so crossings are its sign
     changes (refined by false position) and tangencies its near-zero local
     minima (refined by multi-section search); each is kept where it lies on
-    the arc. All arcs are refined together.
+    the arc. All arcs are refined together, and the curves' coarse samples are
+    searched side by side (no bracket spans two curves) so that every
+    refinement step evaluates the shared ``func`` once for all of them (the
+    runs of one corner trace, the pieces of one curve). Returns, per curve,
+    the meetings ``(t_curve, t_arc)`` with each arc.
     """
-    out: list[list[tuple[float, float]]] = [[] for _ in arcs]
-    if not arcs:
+    out: list[list[list[tuple[float, float]]]] = [[[] for _ in arcs] for _ in curves]
+    if not arcs or not curves:
         return out
-    ts, pts = _coarse(a, ARC_COARSE_ERROR * scale)
+    first = curves[0]
+    coarse = [_coarse(c, ARC_COARSE_ERROR * scale) for c in curves]
+    ts = np.concatenate([c[0] for c in coarse])
+    pts = np.concatenate([c[1] for c in coarse])
+    owner = np.repeat(np.arange(len(curves)), [len(c[0]) for c in coarse])
+    pair = owner[:-1] == owner[1:]  # samples k and k + 1 lie on one curve
     cen = np.array([arc.center for arc in arcs])
     rad = np.array([arc.radius for arc in arcs])
     vals = np.hypot(pts[:, None, 0] - cen[None, :, 0], pts[:, None, 1] - cen[None, :, 1]) - rad
     on = MEETING_TOL * scale
 
     def g(t: Array, idx: IntArray) -> Array:
-        p = a.point(t)
+        p = first.point(t)
         return np.hypot(p[:, 0] - cen[idx, 0], p[:, 1] - cen[idx, 1]) - rad[idx]
 
     found_t: list[Array] = []
     found_i: list[IntArray] = []
+    found_c: list[IntArray] = []
     ki, ai = np.nonzero(np.abs(vals) <= on)
     found_t.append(ts[ki])
     found_i.append(ai)
+    found_c.append(owner[ki])
     # Brackets of sign changes for the root finder: (lo, hi, g(lo), g(hi), arc index).
     brackets: list[tuple[Array, Array, Array, Array, IntArray]] = []
-    ki, ai = np.nonzero(np.sign(vals[:-1]) * np.sign(vals[1:]) < 0)
+    bracket_c: list[IntArray] = []
+    ki, ai = np.nonzero((np.sign(vals[:-1]) * np.sign(vals[1:]) < 0) & pair[:, None])
     if len(ki):
         brackets.append((ts[ki], ts[ki + 1], vals[ki, ai], vals[ki + 1, ai], ai))
+        bracket_c.append(owner[ki])
     # A sample on the circle (often the curve's end, where it meets the arc) hides
     # a crossing between it and its neighbour: sample such intervals finer.
     zero = np.abs(vals) <= on
-    ki, ai = np.nonzero(zero[:-1] ^ zero[1:])
+    ki, ai = np.nonzero((zero[:-1] ^ zero[1:]) & pair[:, None])
     if len(ki):
         frac = np.linspace(0.0, 1.0, ZERO_END_SAMPLES + 2)
         tt = ts[ki, None] + frac[None] * (ts[ki + 1] - ts[ki])[:, None]
@@ -464,6 +477,7 @@ def curve_arc_params(
         r, c = np.nonzero(live[:, :-1] & live[:, 1:] & (np.sign(gv[:, :-1]) != np.sign(gv[:, 1:])))
         if len(r):
             brackets.append((tt[r, c], tt[r, c + 1], gv[r, c], gv[r, c + 1], ai[r]))
+            bracket_c.append(owner[ki[r]])
     # Near-zero local minima of |g| (tangencies) for the multi-section search.
     absv = np.abs(vals)
     gk = np.zeros(0, dtype=np.intp)
@@ -474,6 +488,7 @@ def curve_arc_params(
             & (absv[1:-1] <= absv[2:])
             & (np.sign(vals[:-2]) == np.sign(vals[2:]))
             & (absv[1:-1] < TOUCH_SEED_TOL * scale)
+            & (pair[:-1] & pair[1:])[:, None]
         )
         gk, ga = np.nonzero(mid_ok)
         gk = gk + 1
@@ -481,25 +496,28 @@ def curve_arc_params(
     if roots is not None:
         found_t.append(roots[0])
         found_i.append(roots[1])
+        found_c.append(np.concatenate(bracket_c))
     if tangent is not None:
         found_t.append(tangent[0])
         found_i.append(tangent[1])
+        found_c.append(owner[gk][tangent[2]])
     t_all = np.concatenate(found_t)
     i_all = np.concatenate(found_i)
+    c_all = np.concatenate(found_c)
     if len(t_all) == 0:
         return out
-    p_all = a.point(t_all)
-    for t, i, p in zip(t_all, i_all, p_all):
-        arc = arcs[int(i)]
+    p_all = first.point(t_all)
+    for t, i, k, p in zip(t_all.tolist(), i_all.tolist(), c_all.tolist(), p_all.tolist()):
+        arc = arcs[i]
         phi = math.atan2(p[1] - arc.center[1], p[0] - arc.center[0])
         # A curve often ends on an arc's end or passes through it (a T-junction):
         # accept angles a little past the ends, where rounding puts them.
         if not _on_arc(arc, phi, JUNCTION_TOL):
             continue
-        hits = out[int(i)]
+        hits = out[k][i]
         if any(abs(t - s0) < HIT_PARAM_TOL for s0, _ in hits):
             continue
-        hits.append((float(t), _to_param(arc, phi)))
+        hits.append((t, _to_param(arc, phi)))
     return out
 
 
@@ -513,9 +531,9 @@ def intersection_params(a: Curve, b: Curve, scale: float) -> list[tuple[float, f
     if isinstance(a, Arc) and isinstance(b, Arc):
         return [(_to_param(a, s), _to_param(b, t)) for s, t in _arc_arc_params(a, b, scale)]
     if isinstance(a, ParamCurve) and isinstance(b, Arc):
-        return curve_arc_params(a, [b], scale)[0]
+        return curve_arc_params([a], [b], scale)[0][0]
     if isinstance(a, Arc) and isinstance(b, ParamCurve):
-        return [(t, s) for s, t in curve_arc_params(b, [a], scale)[0]]
+        return [(t, s) for s, t in curve_arc_params([b], [a], scale)[0][0]]
     return curve_curve_params(a, b, scale)
 
 

@@ -43,6 +43,7 @@ from .tolerances import (
     COPY_BISECT_STEPS,
     COPY_SAMPLES,
     COPY_TOL,
+    FEW_CUTS,
     MERGE_TOL,
     SAME_PIECE_ANGLE,
     TANGENT_TOL,
@@ -194,7 +195,7 @@ def split_into_pieces(
     if len(label) != n:
         raise ValueError(f"groups must give one label per curve ({n}), got {len(label)}")
     coincident = arc_meetings(arcs, scale, arc_idx, cuts)
-    near_boxes = curve_boxes_near(curves, scale)
+    near_boxes = curve_boxes_near(curves, scale) if n - len(arc_idx) > 1 else None
     # Meetings with arcs, for the curves that share a func (and so the arcs they
     # must meet: those of other groups) together.
     batches: dict[tuple[int, int], list[int]] = {}
@@ -221,7 +222,7 @@ def split_into_pieces(
             cb = curves[b]
             if own >= 0 and label[b] == own:
                 continue
-            if isinstance(cb, ParamCurve) and near_boxes[a, b]:
+            if isinstance(cb, ParamCurve) and near_boxes is not None and near_boxes[a, b]:
                 for ta, tb in curve_curve_params(ca, cb, scale):
                     cuts[a].append(ta)
                     cuts[b].append(tb)
@@ -235,10 +236,10 @@ def split_into_pieces(
         for k in grouped:
             arc = curves[k]
             assert isinstance(arc, Arc)
-            mapped = arc_param(
-                angles, np.full_like(angles, arc.phi0), np.full_like(angles, arc.span)
-            )
-            cuts[k].extend(float(v) for v in mapped[np.isfinite(mapped)])
+            mapped = arc_param(angles, arc.phi0, arc.span)
+            cuts[k].extend(mapped[np.isfinite(mapped)].tolist())
+    if sum(len(c) for c in cuts) <= FEW_CUTS:
+        return _pieces_from_few_cuts(curves, cuts, coincident, TANGENT_TOL * scale)
     # All curves' cuts at once: clipped to the curve, sorted, duplicates and cuts
     # closer than MERGE_TOL to the previous one dropped, the last one on the end.
     sizes = np.array([len(c) for c in cuts])
@@ -299,3 +300,50 @@ def split_into_pieces(
         for k, ta, tb, d in zip(pk.tolist(), pa.tolist(), pb.tolist(), drop.tolist())
         if not d
     ]
+
+
+def _pieces_from_few_cuts(
+    curves: Sequence[Curve], cuts: list[list[float]], coincident: dict[int, int], same_circle: float
+) -> list[Piece]:
+    """The pieces of :func:`split_into_pieces` from its cuts, in plain Python.
+
+    The same steps and float operations as its array code (for a few cuts the
+    arrays cost more than the work): per curve the cuts clipped to the curve,
+    sorted without duplicates, those within MERGE_TOL of the previous one
+    dropped, the last one moved onto the end; a piece of a coincident arc is
+    dropped when an earlier kept piece of its group is the same piece.
+    """
+    pieces: list[Piece] = []
+    seen: dict[int, list[tuple[float, float, float, float, float]]] = {}
+    for k, (curve, params) in enumerate(zip(curves, cuts)):
+        lo, hi = float(curve.t0), float(curve.t1)
+        ts = sorted({min(max(float(v), lo), hi) for v in params})
+        kept = [ts[0]] + [b for a, b in zip(ts, ts[1:]) if b - a > MERGE_TOL]
+        if len(kept) == 1:
+            continue
+        kept[-1] = hi
+        group = coincident.get(k)
+        for ta, tb in zip(kept, kept[1:]):
+            if group is not None and isinstance(curve, Arc):
+                cx, cy = curve.center
+                me = (cx, cy, curve.radius, 0.5 * (ta + tb), tb - ta)
+                others = seen.setdefault(group, [])
+                if any(_same_arc_piece(me, other, same_circle) for other in others):
+                    continue  # the same piece of a coincident arc
+                others.append(me)
+            pieces.append(Piece(curve, ta, tb))
+    return pieces
+
+
+def _same_arc_piece(
+    a: tuple[float, float, float, float, float],
+    b: tuple[float, float, float, float, float],
+    same_circle: float,
+) -> bool:
+    """Whether two arc pieces (centre, radius, mid angle, span) are one piece of one circle."""
+    if abs(a[0] - b[0]) > same_circle or abs(a[1] - b[1]) > same_circle:
+        return False
+    if abs(a[2] - b[2]) > same_circle:
+        return False
+    dmid = abs((a[3] - b[3] + math.pi) % TWO_PI - math.pi)
+    return dmid < SAME_PIECE_ANGLE and abs(a[4] - b[4]) < SAME_PIECE_ANGLE

@@ -594,7 +594,7 @@ def arc_meetings(
     return groups
 
 
-def arc_param(phi: Array, phi0: Array, span: Array) -> Array:
+def arc_param(phi: Array, phi0: Array | float, span: Array | float) -> Array:
     """Arc parameters of angles ``phi`` (NaN where the angle is off the arc), vectorised."""
     u = np.mod(phi - phi0, TWO_PI)
     before = u >= TWO_PI - ANGLE_TOL  # just before the start: the start itself

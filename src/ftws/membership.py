@@ -143,8 +143,8 @@ def _cos_roots(phi: Array, c: Array) -> Array:
 
 
 def _safe_div(num: Array, den: Array) -> Array:
-    with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(den > 0, num / np.where(den > 0, den, 1.0), np.nan)
+    pos = den > 0
+    return np.where(pos, num / np.where(pos, den, 1.0), np.nan)
 
 
 def _breakpoints(links: Sequence[float], points: Array, locked: int, ranges: Ranges) -> Array:
@@ -156,8 +156,8 @@ def _breakpoints(links: Sequence[float], points: Array, locked: int, ranges: Ran
     phis: list[Array] = []
     cs: list[Array] = []
 
-    def add(phi: Array, c: Array) -> None:
-        phis.append(np.broadcast_to(phi, r.shape))
+    def add(phi: Array, c: Array) -> None:  # both of shape (N,)
+        phis.append(phi)
         cs.append(c)
 
     def limit_ends(joint: int) -> tuple[float, ...]:

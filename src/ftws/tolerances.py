@@ -96,6 +96,7 @@ __all__ = [
     "CHECK_SAMPLES",
     "REFINE_STEPS",
     "DENSE_PAIRS",
+    "FEW_CUTS",
     "CHORD_BLOCK",
     "BISECT_STEPS",
     "COPY_SAMPLES",
@@ -271,6 +272,8 @@ CHECK_SAMPLES = 9
 REFINE_STEPS = 5
 #: Up to this many pieces, close pairs are found from the full distance matrix.
 DENSE_PAIRS = 200
+#: Up to this many cuts in all, the split orders them in plain Python (same floats as arrays).
+FEW_CUTS = 400
 #: Chords per block when pairing chords whose boxes overlap (self-crossing search).
 CHORD_BLOCK = 32
 #: Bisection steps locating a change of the two-sided test along a piece.

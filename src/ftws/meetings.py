@@ -567,10 +567,11 @@ def arc_meetings(
             k = parent[k]
         return k
 
-    for a, b in zip(i[same], j[same]):
-        parent[root(int(a))] = root(int(b))
-    groups = {index[k]: root(k) for k in set(i[same].tolist()) | set(j[same].tolist())}
-    for a, b in zip(i[same], j[same]):
+    same_i, same_j = i[same].tolist(), j[same].tolist()
+    for a, b in zip(same_i, same_j):
+        parent[root(a)] = root(b)
+    groups = {index[k]: root(k) for k in set(same_i) | set(same_j)}
+    for a, b in zip(same_i, same_j):
         for ta, tb in _arc_arc_params(arcs[a], arcs[b], scale):
             cuts[index[a]].append(_to_param(arcs[a], ta))
             cuts[index[b]].append(_to_param(arcs[b], tb))
@@ -588,9 +589,11 @@ def arc_meetings(
         pa = arc_param(np.arctan2(py - cy[i], px - cx[i]), phi0[i], span[i])
         pb = arc_param(np.arctan2(py - cy[j], px - cx[j]), phi0[j], span[j])
         keep &= np.isfinite(pa) & np.isfinite(pb)
-        for a, b, sa, sb in zip(i[keep], j[keep], pa[keep], pb[keep]):
-            cuts[index[a]].append(float(sa))
-            cuts[index[b]].append(float(sb))
+        for a, b, sa, sb in zip(
+            i[keep].tolist(), j[keep].tolist(), pa[keep].tolist(), pb[keep].tolist()
+        ):
+            cuts[index[a]].append(sa)
+            cuts[index[b]].append(sb)
     return groups
 
 

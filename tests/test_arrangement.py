@@ -251,3 +251,30 @@ def test_lens_of_two_circles_from_the_pieces() -> None:
     # A region built without a key gets a unique one.
     again = build_region("lens", [a, b], inside, SCALE, 1e-4 * SCALE)
     assert again.key != region.key and hash(again.key) != hash(region.key)
+
+
+def test_chord_pairs_find_every_crossing() -> None:
+    # Issue 10: self-crossings are searched only between chords whose boxes
+    # overlap; every crossing pair of the full O(m**2) search must be among them.
+    from ftws.meetings import _chord_pairs
+
+    rng = np.random.default_rng(10)
+    for m in (3, 40, 300):
+        t = np.linspace(0.0, 6.0 * np.pi, m + 1)
+        pts = np.stack([np.cos(t) * (1 + 0.1 * t), np.sin(t) + 0.3 * np.sin(5 * t)], axis=1)
+        pts += rng.normal(0.0, 0.05, pts.shape)
+        p0, p1 = pts[:-1], pts[1:]
+        i, j = np.triu_indices(m, 2)
+        d = p1 - p0
+        r, q, w = d[i], d[j], p0[j] - p0[i]
+        den = r[:, 0] * q[:, 1] - r[:, 1] * q[:, 0]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            u = (w[:, 0] * q[:, 1] - w[:, 1] * q[:, 0]) / den
+            v = (w[:, 0] * r[:, 1] - w[:, 1] * r[:, 0]) / den
+        hit = (den != 0) & (u >= 0) & (u <= 1) & (v >= 0) & (v <= 1)
+        ci, cj = _chord_pairs(p0, p1, 1e-12)
+        found = set(zip(ci.tolist(), cj.tolist()))
+        assert set(zip(i[hit].tolist(), j[hit].tolist())) <= found
+        assert list(zip(ci, cj)) == sorted(zip(ci, cj))  # in triu_indices order
+        if m == 300:
+            assert hit.sum() > 0 and len(found) < len(i) // 10  # crossings exist; few pairs

@@ -202,3 +202,22 @@ def test_import_loads_no_heavy_modules() -> None:
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
+
+
+@pytest.mark.parametrize(
+    "physical", [None, [(-170, 170)] * 3], ids=["no physical limits", "B = +-170"]
+)
+def test_split_orders_few_and_many_cuts_alike(physical, monkeypatch) -> None:
+    # Issue 10: split_into_pieces orders a few cuts in plain Python and many with
+    # arrays; both must give the same pieces, to the bit (same float operations).
+    from ftws import arrangement, boundaries
+
+    robot = Robot.from_degrees(PAPER["links"], PAPER["artificial"], physical)
+    for name in ("W0", "W1", "W2", "W3"):
+        curves = boundaries.candidates(robot, name)
+        monkeypatch.setattr(arrangement, "FEW_CUTS", 10**9)
+        few = arrangement.split_into_pieces(curves, robot.reach)
+        monkeypatch.setattr(arrangement, "FEW_CUTS", -1)
+        many = arrangement.split_into_pieces(curves, robot.reach)
+        assert len(few) > 0
+        assert [(id(p.curve), p.ta, p.tb) for p in few] == [(id(p.curve), p.ta, p.tb) for p in many]

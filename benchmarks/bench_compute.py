@@ -8,17 +8,22 @@ Gen3's joints 2/4/6, ``import ftws`` and ``ftws compute`` as processes,
 ``ftws optimize --links 1 1 1`` (with ``--optimize``), and the brute-force
 reference (ftws.reference) on the paper's Fig. 1 for the ratio.
 
-The baseline commit is checked out with ``git worktree add --detach`` into
+Each baseline commit (``--baseline``, several separated by commas) is
+checked out with ``git worktree add --detach`` into
 ``/tmp/ftws-baseline-<rev>`` and timed by the same code in a subprocess
-with ``PYTHONPATH=<that>/src`` and the same Python; this commit is timed in a
-second subprocess. The two are interleaved run by run (the machine is shared
+with ``PYTHONPATH=<that>/src`` and the same Python; this commit is timed in
+another subprocess. Every time row ends with the ratio baseline / this per
+baseline. The two are interleaved run by run (the machine is shared
 and noisy) and the region cache is cleared before every call. Each case is
 timed ``--runs`` times per commit after one warm-up call; each random robot
 ``--robot-runs`` times, and its median is one sample of the distribution.
-The table ends with the largest relative difference between the two commits'
-areas over every case (the mathematics must not move: rounding only).
+The table ends with the largest relative difference between this commit's
+areas and each baseline's over every case (the mathematics must not move:
+rounding only; but a baseline before 96b2575, which fixed the sign of the
+parabolic correction in ``ParamCurve.green``, differs by up to ~1e-6
+relative on regions bounded by non-circular curves, and the table says so).
 
-    python benchmarks/bench_compute.py [--baseline 1fb9e85] [--runs 15] [--robots 20]
+    python benchmarks/bench_compute.py [--baseline 1fb9e85[,42b5865]] [--runs 15] [--robots 20]
         [--physical-robots 60] [--grid 256] [--samples 721] [--optimize] [--optimize-physical]
         [--no-baseline]
         [--cpu] [--only fixed,free,phys,process]
@@ -54,6 +59,8 @@ KINOVA = dict(
 )
 CLI_ARGS = ["compute", "--links", "1", "2", "1", "--artificial", "-11", "11", "-100", "100"]
 CLI_ARGS += ["-150", "150"]
+#: The commit that fixed the sign of ParamCurve.green's parabolic correction.
+GREEN_FIX = "96b2575"
 
 
 # --------------------------------------------------------------------------- the robots
@@ -266,6 +273,22 @@ def _fmt_time(t: float) -> str:
     return f"{1e3 * t:8.1f} ms" if t < 1.0 else f"{t:8.2f} s "
 
 
+def _parse_time(text: str) -> float | None:
+    """The seconds a :func:`_fmt_time` cell stands for (None for other cells)."""
+    parts = text.split()
+    if len(parts) != 2 or parts[1] not in ("ms", "s"):
+        return None
+    return float(parts[0]) * (1e-3 if parts[1] == "ms" else 1.0)
+
+
+def _is_ancestor(older: str, rev: str) -> bool:
+    """Whether commit ``older`` is an ancestor of (or is) ``rev``."""
+    done = subprocess.run(
+        ["git", "-C", str(ROOT), "merge-base", "--is-ancestor", older, rev], capture_output=True
+    )
+    return done.returncode == 0
+
+
 def _rel_diff(a: dict[str, float], b: dict[str, float]) -> float:
     worst = 0.0
     for name, va in a.items():
@@ -278,7 +301,9 @@ def _rel_diff(a: dict[str, float], b: dict[str, float]) -> float:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--baseline", default="1fb9e85", help="commit to compare with")
+    parser.add_argument(
+        "--baseline", default="1fb9e85", help="commit(s) to compare with, separated by commas"
+    )
     parser.add_argument("--no-baseline", action="store_true", help="time this commit only")
     parser.add_argument("--runs", type=int, default=15, help="timed calls per fixed case")
     parser.add_argument("--robots", type=int, default=20, help="random robots, no physical")
@@ -316,13 +341,14 @@ def main() -> None:
     ).stdout.strip()
     labels = [f"{head}{'+' if dirty else ''} (this)"]
     srcs = [here]
-    if not args.no_baseline:
-        srcs.append(baseline_src(args.baseline))
-        labels.append(f"{args.baseline} (baseline)")
+    baselines = [] if args.no_baseline else [b for b in args.baseline.split(",") if b]
+    for rev in baselines:
+        srcs.append(baseline_src(rev))
+        labels.append(f"{rev} (baseline)")
     workers = [Worker(s) for s in srcs]
     cases = robot_cases(args.robots, args.physical_robots)
     rows: list[tuple[str, list[str]]] = []
-    worst_area = 0.0
+    worst_area = [0.0 for _ in baselines]
     fixed_fig1: list[float] = []
     try:
         only = set(args.only.split(",")) if args.only else {"fixed", "free", "phys", "process"}
@@ -335,8 +361,10 @@ def main() -> None:
             meds = [statistics.median(r["times"]) for r in res]
             if name == "fig1":
                 fixed_fig1 = meds
-            if len(res) > 1:
-                worst_area = max(worst_area, _rel_diff(res[0]["areas"], res[1]["areas"]))
+            for j in range(1, len(res)):
+                worst_area[j - 1] = max(
+                    worst_area[j - 1], _rel_diff(res[0]["areas"], res[j]["areas"])
+                )
             title = {
                 "fig1": "paper Fig. 1, no physical limits",
                 "fig2a": "paper Fig. 2(a), no physical limits",
@@ -363,8 +391,10 @@ def main() -> None:
                 for j, r in enumerate(res):
                     per[j].append(statistics.median(r["times"]))
                     fallbacks[j] += bool(r["fallback"])
-                if len(res) > 1:
-                    worst_area = max(worst_area, _rel_diff(res[0]["areas"], res[1]["areas"]))
+                for j in range(1, len(res)):
+                    worst_area[j - 1] = max(
+                        worst_area[j - 1], _rel_diff(res[0]["areas"], res[j]["areas"])
+                    )
             rows.append(
                 (
                     f"{n} {title}: median",
@@ -436,6 +466,12 @@ def main() -> None:
         for w in workers:
             w.close()
 
+    # Ratios baseline / this on every time row.
+    labels += [f"{rev} / this" for rev in baselines]
+    for _title, vals in rows:
+        secs = [_parse_time(v) for v in vals]
+        if len(vals) == len(srcs) and all(t is not None for t in secs):
+            vals += [f"{secs[j] / secs[0]:8.2f}x   " for j in range(1, len(srcs))]  # type: ignore[operator]
     width = max(len(r[0]) for r in rows)
     cw = max(16, *(len(lab) for lab in labels))
     cols = [f"{lab:>{cw}s}" for lab in labels]
@@ -451,8 +487,14 @@ def main() -> None:
     for title, vals in rows:
         vals = vals + [""] * (len(cols) - len(vals))
         print(f"| {title:{width}s} | " + " | ".join(f"{v:>{cw}s}" for v in vals) + " |")
-    if len(srcs) > 1:
-        print(f"largest relative area difference between the two commits: {worst_area:.2e}")
+    for rev, worst in zip(baselines, worst_area):
+        print(f"largest relative area difference from {rev}: {worst:.2e}")
+        if not _is_ancestor(GREEN_FIX, rev):
+            print(
+                f"  ({rev} predates {GREEN_FIX}, which fixed the sign of the parabolic correction "
+                "in ParamCurve.green: areas bounded by non-circular curves differ by up to "
+                "~1e-6 relative, as expected)"
+            )
 
 
 if __name__ == "__main__":

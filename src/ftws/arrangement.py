@@ -149,7 +149,7 @@ def without_arc_copies(curves: list[Curve], scale: float) -> list[Curve]:
                 t_on.append(ts[stop])
                 t_off.append(ts[stop - 1])
 
-        def on_copy(t: Array, curve: ParamCurve = c) -> npt.NDArray[np.bool_]:
+        def on_copy(t: Array, _: IntArray, curve: ParamCurve = c) -> npt.NDArray[np.bool_]:
             return on_an_arc(curve.point(t))
 
         _, ends = section_search(on_copy, np.array(t_on), np.array(t_off), COPY_BISECT_STEPS)

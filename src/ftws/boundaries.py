@@ -27,28 +27,23 @@ How the curves are cut into pieces is generic geometry, in
 
 from __future__ import annotations
 
-import functools
 import itertools
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 
 import numpy as np
 import numpy.typing as npt
 
-from .angles import angle_offset, in_interval
+from .angles import angle_offset
 from .arrangement import Arc, Curve, ParamCurve, without_arc_copies
 from .kinematics import forward_kinematics
 from .names import JOINTS, PRE_FAILURE, locked_joint
 from .robot import JointLimits, Robot
-from .searches import section_search
 from .tolerances import (
     DEGENERATE_TOL,
-    MERGE_TOL,
-    RUN_SAMPLES,
-    TANGENT_TOL,
     TWO_PI,
-    VALID_BISECT_STEPS,
 )
+from .traces import corner_family, family_runs, null_q1_curves
 
 __all__ = [
     "Arc",
@@ -308,26 +303,7 @@ def _null_curves_q1(
     links: Sequence[float], i: int, b1: float, ranges: Sequence[JointLimits], fam: str
 ) -> list[Curve | None]:
     """``q1 = b1`` with ``nJ_i = 0`` (i = 2 or 3): curves parametrised by ``q_i``."""
-    l1, l2, l3 = links
-    out: list[Curve | None] = []
-    lim = ranges[i - 1]
-    other = 5 - i  # the joint pinned by nJ_i = 0: q3 for i = 2, q2 for i = 3
-    for branch in (0.0, _PI):
-
-        def func(t: Array, branch: float = branch) -> Array:
-            if i == 2:  # (l2 + l1 cos q2) sin q3 + l1 sin q2 cos q3 = 0
-                pinned = np.arctan2(-l1 * np.sin(t), l2 + l1 * np.cos(t)) + branch
-            else:  # (l2 + l3 cos q3) sin q2 + l3 sin q3 cos q2 = 0
-                pinned = np.arctan2(-l3 * np.sin(t), l2 + l3 * np.cos(t)) + branch
-            ok = in_interval(pinned, ranges[other - 1].lower, ranges[other - 1].span)
-            q = np.empty(np.shape(t) + (3,))
-            q[..., 0] = b1
-            q[..., i - 1] = t
-            q[..., other - 1] = np.where(ok, pinned, np.nan)
-            return q
-
-        out += _param_runs(func, links, lim.lower, lim.lower + lim.span, fam)
-    return out
+    return list(null_q1_curves(links, i, b1, ranges, fam))
 
 
 # ---- traces of corners where both elbow branches sit on limits at one lock angle
@@ -340,119 +316,48 @@ def _branch_corner_traces(
 
     Then two separate intervals of good lock angles meet: a corner of the
     post-failure workspace ``f(iC(theta))`` that moves as ``theta`` runs over
-    ``A_i``, and whose trace can bound ``W_i``.
+    ``A_i``, and whose trace can bound ``W_i``. Every pair of faces is one
+    member (two for faces on one joint) of one vectorised family
+    (:func:`ftws.traces.corner_family`); pairs whose free joints both turn
+    joint 1 about the base are arcs (:func:`_concentric_trace`).
     """
     healthy = [j for j in JOINTS if j != locked]
     faces = [(j, v) for j in healthy for v in ranges[j - 1].ends()]
-    out: list[Curve | None] = []
+    lim = ranges[locked - 1]
+    # In order: per pair either its concentric arcs or its members (one per sign).
+    slots: list[list[Curve | None] | int] = []
+    pairs: list[tuple[tuple[int, float], tuple[int, float]]] = []
+    fams: list[str] = []
+    n_members = 0
     for a in range(len(faces)):
         for b in range(a + 1, len(faces)):
-            out += _corner_trace(links, locked, faces[a], faces[b], ranges, tag)
-    return out
-
-
-def _face_circle(
-    links: Sequence[float], locked: int, theta: Array, face: tuple[int, float]
-) -> tuple[Array | float, Array | float, Array, Array]:
-    """Circle traced by the free healthy joint with ``q_locked = theta`` and ``q_j = v``.
-
-    Returns the centre's coordinates ``cx``, ``cy``, the radius and the angle
-    offset such that the free joint is ``phi - offset``; each an array shaped
-    like ``theta``, or a float where it does not depend on ``theta`` (this runs
-    thousands of times per region on small arrays, so it builds no stacked
-    arrays).
-    """
-    l1, l2, l3 = (float(v) for v in links)
-    j, v = face
-    k = 6 - locked - j
-    theta = np.asarray(theta, dtype=float)
-    q: dict[int, Array | float] = {locked: theta, j: v}
-    if k == 1:  # the arm from joint 1 outward turns about the base
-        q2, q3 = q[2], q[3]
-        a3 = q2 + q3
-        px = l1 + l2 * np.cos(q2) + l3 * np.cos(a3)
-        py = l2 * np.sin(q2) + l3 * np.sin(a3)
-        return 0.0, 0.0, np.hypot(px, py), np.arctan2(py, px)
-    if k == 2:
-        q1, q3 = q[1], q[3]
-        vx, vy = l2 + l3 * np.cos(q3), l3 * np.sin(q3)
-        return l1 * np.cos(q1), l1 * np.sin(q1), np.hypot(vx, vy), q1 + np.arctan2(vy, vx)
-    q1, q2 = q[1], q[2]
-    a2 = q1 + q2
-    cx = l1 * np.cos(q1) + l2 * np.cos(a2)
-    cy = l1 * np.sin(q1) + l2 * np.sin(a2)
-    return cx, cy, np.full(theta.shape, l3), np.asarray(a2)
-
-
-def _corner_trace(
-    links: Sequence[float],
-    locked: int,
-    face_a: tuple[int, float],
-    face_b: tuple[int, float],
-    ranges: Sequence[JointLimits],
-    tag: str,
-) -> list[Curve | None]:
-    fam = f"{tag}:corner q{face_a[0]}=b,q{face_b[0]}=b"
-    l1, l2, l3 = (float(v) for v in links)
-    lim = ranges[locked - 1]
-    ka = 6 - locked - face_a[0]
-    kb = 6 - locked - face_b[0]
-    scale = float(sum(links))
-    if locked != 1 and ka == 1 and kb == 1:
-        return _concentric_trace(links, locked, face_a, face_b, ranges, fam)
+            face_a, face_b = faces[a], faces[b]
+            fam = f"{tag}:corner q{face_a[0]}=b,q{face_b[0]}=b"
+            ka = 6 - locked - face_a[0]
+            kb = 6 - locked - face_b[0]
+            if locked != 1 and ka == 1 and kb == 1:
+                slots.append(_concentric_trace(links, locked, face_a, face_b, ranges, fam))
+                continue
+            pairs.append((face_a, face_b))
+            for _ in (1.0, -1.0) if face_a[0] == face_b[0] else (0.0,):
+                slots.append(n_members)
+                fams.append(fam)
+                n_members += 1
+    if not pairs:
+        return [c for slot in slots if not isinstance(slot, int) for c in slot]
+    family, _ = corner_family(links, locked, pairs, ranges)
+    if locked == 1:
+        # Everything turns rigidly with joint 1: each corner traces an arc about the base.
+        q = family(np.full(n_members, lim.lower), np.arange(n_members))
+        per_member: list[list[Curve | None]] = [
+            _rotating_trace(links, q[m], lim, fams[m]) for m in range(n_members)
+        ]
+    else:
+        runs = family_runs(family, fams, links, lim.lower, lim.lower + lim.span)
+        per_member = [list(member) for member in runs]
     out: list[Curve | None] = []
-    same_joint = face_a[0] == face_b[0]
-    # On two different joints the face circles always share the point of the one
-    # configuration on both faces (a corner of the box, already a candidate); the
-    # trace is their other meeting point, its mirror image across the line of centres.
-    signs = (1.0, -1.0) if same_joint else (0.0,)
-    for sign in signs:
-
-        def func(t: Array, sign: float = sign) -> Array:
-            t = np.asarray(t, dtype=float)
-            cax, cay, ra, oa = _face_circle(links, locked, t, face_a)
-            cbx, cby, rb, ob = _face_circle(links, locked, t, face_b)
-            dx, dy = cbx - cax, cby - cay
-            dist = np.hypot(dx, dy)
-            with np.errstate(divide="ignore", invalid="ignore"):
-                ux, uy = dx / dist, dy / dist
-                if same_joint:
-                    along = (dist**2 + ra**2 - rb**2) / (2 * dist)
-                    h2 = ra**2 - along**2
-                    ok = (dist > TANGENT_TOL * scale) & (h2 >= 0)
-                    h = np.sqrt(np.where(ok, h2, 0.0))
-                    px = cax + along * ux - sign * h * uy
-                    py = cay + along * uy + sign * h * ux
-                else:
-                    # The configuration on both faces (the box corner), mirrored.
-                    q0: dict[int, Array | float] = {
-                        locked: t,
-                        face_a[0]: face_a[1],
-                        face_b[0]: face_b[1],
-                    }
-                    a2 = q0[1] + q0[2]
-                    a3 = a2 + q0[3]
-                    p0x = l1 * np.cos(q0[1]) + l2 * np.cos(a2) + l3 * np.cos(a3)
-                    p0y = l1 * np.sin(q0[1]) + l2 * np.sin(a2) + l3 * np.sin(a3)
-                    along = (p0x - cax) * ux + (p0y - cay) * uy
-                    px = 2 * (cax + along * ux) - p0x
-                    py = 2 * (cay + along * uy) - p0y
-                    ok = dist > TANGENT_TOL * scale
-            qa = np.arctan2(py - cay, px - cax) - oa
-            qb = np.arctan2(py - cby, px - cbx) - ob
-            ok &= in_interval(qa, ranges[ka - 1].lower, ranges[ka - 1].span)
-            ok &= in_interval(qb, ranges[kb - 1].lower, ranges[kb - 1].span)
-            q = np.empty(t.shape + (3,))
-            q[..., locked - 1] = t
-            q[..., face_a[0] - 1] = face_a[1]
-            q[..., ka - 1] = qa
-            q[~ok] = np.nan
-            return q
-
-        if locked == 1:
-            out += _rotating_traces(func, links, lim, fam)
-        else:
-            out += _param_runs(func, links, lim.lower, lim.lower + lim.span, fam)
+    for slot in slots:
+        out += per_member[slot] if isinstance(slot, int) else slot
     return out
 
 
@@ -505,74 +410,10 @@ def _concentric_trace(
     return out
 
 
-def _rotating_traces(
-    func: Callable[[Array], Array], links: Sequence[float], lim: JointLimits, fam: str
+def _rotating_trace(
+    links: Sequence[float], q: Array, lim: JointLimits, fam: str
 ) -> list[Curve | None]:
-    """With joint 1 locked everything turns rigidly with it: corners trace arcs about the base."""
-    q = func(np.array([lim.lower]))[0]
+    """The arc about the base a corner ``q`` (at the lock angle ``lim.lower``) turns on."""
     if not np.all(np.isfinite(q)):
         return []
     return [_arc(links, (0.0, q[1], q[2]), 1, lim, fam)]
-
-
-def _param_runs(
-    func: Callable[[Array], Array],
-    links: Sequence[float],
-    t0: float,
-    t1: float,
-    fam: str,
-    samples: int = RUN_SAMPLES,
-) -> list[Curve | None]:
-    """Split ``[t0, t1]`` into runs where ``func`` is finite, ends refined by bisection.
-
-    All run ends are refined together (:func:`_bisect_valid`), one call of
-    ``func`` per bisection step.
-    """
-    lengths = (float(links[0]), float(links[1]), float(links[2]))
-    forward = functools.partial(forward_kinematics, lengths)
-    scale = float(sum(lengths))
-    ts = np.linspace(t0, t1, samples)
-    valid = np.all(np.isfinite(func(ts)), axis=-1)
-    if not valid.any():
-        return []
-    # Runs of valid samples: starts where valid begins, stops where it ends.
-    edge = np.diff(valid.astype(np.int8))
-    starts = np.flatnonzero(edge == 1) + 1
-    stops = np.flatnonzero(edge == -1)
-    if valid[0]:
-        starts = np.concatenate([[0], starts])
-    if valid[-1]:
-        stops = np.concatenate([stops, [samples - 1]])
-    # Ends inside the range are refined: from the valid sample toward its invalid neighbour.
-    inner_lo = starts > 0
-    inner_hi = stops < samples - 1
-    good = np.concatenate([ts[starts[inner_lo]], ts[stops[inner_hi]]])
-    bad = np.concatenate([ts[starts[inner_lo] - 1], ts[stops[inner_hi] + 1]])
-    refined = _bisect_valid(func, good, bad)
-    lo_all = ts[starts].copy()
-    hi_all = ts[stops].copy()
-    n_lo = int(inner_lo.sum())
-    lo_all[inner_lo] = refined[:n_lo]
-    hi_all[inner_hi] = refined[n_lo:]
-    out: list[Curve | None] = []
-    for lo, hi in zip(lo_all.tolist(), hi_all.tolist()):
-        if hi - lo > MERGE_TOL:
-            out.append(
-                ParamCurve(func=func, forward=forward, scale=scale, t0=lo, t1=hi, family=fam)
-            )
-    return out
-
-
-def _bisect_valid(func: Callable[[Array], Array], good: Array, bad: Array) -> Array:
-    """Where ``func`` stops being finite going from each ``good`` toward its ``bad`` (batched).
-
-    A multi-section search (:func:`~ftws.searches.section_search`) keeping the
-    first invalid point's sub-interval (the end of the valid run that starts at
-    ``good``): 15 steps of 15 points narrow each bracket by ``2**-60``, as 60
-    bisection steps would.
-    """
-
-    def valid(t: Array) -> npt.NDArray[np.bool_]:
-        return np.all(np.isfinite(func(t)), axis=-1)
-
-    return section_search(valid, good, bad, VALID_BISECT_STEPS)[0]

@@ -38,16 +38,22 @@ __all__ = [
     "Arc",
     "ConfigFunction",
     "Curve",
+    "FamilyFunction",
+    "FamilyMember",
     "ForwardMap",
     "ParamCurve",
     "Piece",
+    "batch_key",
     "param_points_and_tangents",
     "restrict_curve",
 ]
 
 Array = npt.NDArray[np.float64]
+IntArray = npt.NDArray[np.intp]
 ConfigFunction = Callable[[Array], Array]
 ForwardMap = Callable[[Array], Array]
+#: ``family(t, member)``: configurations of curve ``member[k]`` at ``t[k]``, shape (M, n_joints).
+FamilyFunction = Callable[[Array, IntArray], Array]
 
 _PI = math.pi
 
@@ -168,6 +174,35 @@ class Arc:
         """Samples of the whole arc and their points, within ``max_error``."""
         ts = self.samples(self.t0, self.t1, max_error)
         return ts, self.point(ts)
+
+
+@dataclass(frozen=True, eq=False)
+class FamilyMember:
+    """The configuration function of one curve of a family of curves evaluated together.
+
+    ``family(t, member)`` gives the configurations of curve ``member[k]`` at
+    ``t[k]``; calling this object evaluates curve ``member`` alone. Curves
+    whose functions are members of one family (the corner traces of a region)
+    are evaluated in one call, whichever member each parameter belongs to
+    (:func:`param_points_and_tangents` and the meeting searches group curves
+    by :func:`batch_key`).
+
+    Examples
+    --------
+    >>> def lines(t, member):  # member m is the line q = (t, m t)
+    ...     return np.stack([t, member * t], axis=-1)
+    >>> FamilyMember(lines, 2)(np.array([1.0, 2.0])).tolist()
+    [[1.0, 2.0], [2.0, 4.0]]
+    """
+
+    family: FamilyFunction
+    member: int
+
+    def __call__(self, t: Array) -> Array:
+        """Configurations of this member at parameters ``t`` (any shape)."""
+        t = np.asarray(t, dtype=float)
+        q = self.family(t.ravel(), np.full(t.size, self.member, dtype=np.intp))
+        return q.reshape(t.shape + q.shape[-1:])
 
 
 @dataclass(eq=False)
@@ -354,14 +389,40 @@ class Piece:
         return self.curve.joints(np.linspace(self.ta, self.tb, n))
 
 
+def batch_key(curve: ParamCurve) -> tuple[int, int]:
+    """Curves with one key are evaluated in one call: one ``func`` (or family) and ``forward``."""
+    func = curve.func
+    base = func.family if isinstance(func, FamilyMember) else func
+    return (id(base), id(curve.forward))
+
+
+def batch_points(curves: Sequence[ParamCurve], t: Array, which: IntArray) -> Array:
+    """Points of ``curves[which[k]]`` at ``t[k]``, shape (M, 2), in one call.
+
+    The curves share one :func:`batch_key` (one ``func``, or members of one
+    family, and one ``forward``).
+    """
+    first = curves[0]
+    func = first.func
+    if isinstance(func, FamilyMember):
+        members = np.array([_member(c) for c in curves], dtype=np.intp)
+        return first.forward(func.family(t, members[which]))
+    return first.forward(func(t))
+
+
+def _member(curve: ParamCurve) -> int:
+    func = curve.func
+    return func.member if isinstance(func, FamilyMember) else 0
+
+
 def param_points_and_tangents(
-    curves: Sequence[ParamCurve], t: Array, tangents: bool = True
+    curves: Sequence[ParamCurve], t: npt.ArrayLike, tangents: bool = True
 ) -> tuple[Array, Array]:
     """Points (and tangents, as :meth:`ParamCurve.tangent`) of many curves, one ``t`` each.
 
-    Curves that share one ``func`` (the runs of one trace, or restrictions of
-    one curve) are evaluated in one call. Returns arrays of shape (N, 2); the
-    tangents are zeros when ``tangents`` is False.
+    Curves of one :func:`batch_key` (the runs of one trace, restrictions of
+    one curve, the members of one family) are evaluated in one call. Returns
+    arrays of shape (N, 2); the tangents are zeros when ``tangents`` is False.
 
     Examples
     --------
@@ -374,23 +435,24 @@ def param_points_and_tangents(
     t = np.asarray(t, dtype=float)
     pts = np.empty((n, 2))
     tan = np.zeros((n, 2))
-    groups: dict[int, list[int]] = {}
+    groups: dict[tuple[int, int], list[int]] = {}
     for k, c in enumerate(curves):
-        groups.setdefault(id(c.func), []).append(k)
+        groups.setdefault(batch_key(c), []).append(k)
     for members in groups.values():
         idx = np.array(members)
-        first = curves[members[0]]
+        group = [curves[k] for k in members]
         tk = t[idx]
+        m = len(idx)
         if not tangents:
-            pts[idx] = first.point(tk)
+            pts[idx] = batch_points(group, tk, np.arange(m))
             continue
-        t0 = np.array([curves[k].t0 for k in members])
-        t1 = np.array([curves[k].t1 for k in members])
+        t0 = np.array([c.t0 for c in group])
+        t1 = np.array([c.t1 for c in group])
         h = TANGENT_STEP * np.maximum(1.0, t1 - t0)
         ta = np.clip(tk - h, t0, t1)
         tb = np.clip(tk + h, t0, t1)
-        m = len(idx)
-        p = first.point(np.concatenate([tk, ta, tb]))
+        which = np.arange(m)
+        p = batch_points(group, np.concatenate([tk, ta, tb]), np.concatenate([which] * 3))
         d = (tb - ta)[..., None]
         pts[idx] = p[:m]
         tan[idx] = (p[2 * m :] - p[m : 2 * m]) / np.where(d > 0, d, 1.0)

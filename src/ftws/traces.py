@@ -1,0 +1,265 @@
+"""The candidate families of W_i that are not circles, each evaluated as one vectorised family.
+
+Two families of :mod:`ftws.boundaries` are not circles: the traces of the
+corners where both elbow branches of the healthy 2R sit on limit faces at
+one lock angle (:func:`corner_family`), and ``nJ_i = 0`` with joint 1 on a
+physical limit (:func:`null_q1_curves`). Each gives several curves (one per
+pair of faces and sign, or per branch) that differ only in a few numbers, so
+all the curves of one call are *members* of one function ``family(t,
+member)``: one numpy evaluation serves every member at once
+(:class:`~ftws.curves.FamilyMember`), in the search for where each member is
+defined (:func:`family_runs`) and later in every meeting search of the
+arrangement.
+
+Angles are in radians; lengths in the units of the links.
+
+>>> from ftws.robot import Robot
+>>> robot = Robot.from_degrees([1, 2, 1], [(-11, 11), (-100, 100), (-150, 150)], [(-170, 170)] * 3)
+>>> b1 = robot.physical[0]
+>>> pair = ((1, b1.lower), (1, b1.upper))  # joint 1 on either physical limit
+>>> family, signs = corner_family(robot.links, 2, [pair], robot.ranges_locked(2))
+>>> signs  # faces on one joint: two corners, one per side of the line of centres
+[1.0, -1.0]
+>>> runs = family_runs(family, ["W2:corner"] * 2, robot.links, -np.radians(11), np.radians(11))
+>>> [len(member) for member in runs], type(runs[0][0].func).__name__
+([1, 1], 'FamilyMember')
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Sequence
+
+import numpy as np
+import numpy.typing as npt
+
+from .angles import in_interval
+from .curves import FamilyFunction, FamilyMember, ParamCurve
+from .kinematics import forward_kinematics
+from .robot import JointLimits
+from .searches import section_search
+from .tolerances import MERGE_TOL, RUN_SAMPLES, TANGENT_TOL, VALID_BISECT_STEPS
+
+__all__ = ["corner_family", "family_runs", "null_q1_curves"]
+
+Array = npt.NDArray[np.float64]
+IntArray = npt.NDArray[np.intp]
+BoolArray = npt.NDArray[np.bool_]
+Face = tuple[int, float]
+
+_PI = np.pi
+
+
+def corner_family(
+    links: Sequence[float],
+    locked: int,
+    pairs: Sequence[tuple[Face, Face]],
+    ranges: Sequence[JointLimits],
+) -> tuple[FamilyFunction, list[float]]:
+    """The corners where both elbow branches sit on a pair of limit faces, as one family.
+
+    For each pair of faces ``((j_a, v_a), (j_b, v_b))`` (``q_j = v`` with the
+    locked joint at ``theta``) the free healthy joint of each face turns on a
+    circle; the corner is where the two circles meet with both free joints in
+    their ranges (NaN configurations elsewhere). Faces on one joint give two
+    corners (the two meeting points, ``sign`` +1 and -1); faces on two joints
+    always share the box corner (on both faces, already a candidate), so the
+    trace is their other meeting point, its mirror image across the line of
+    centres (``sign`` 0). Pairs whose two free joints are both joint 1
+    (concentric circles) are not traces: the caller leaves them out.
+
+    Returns ``family(theta, member)`` and the sign of each member: the members
+    are the pairs in order, the two signs of a same-joint pair one after the
+    other.
+    """
+    l1, l2, l3 = (float(v) for v in links)
+    scale = l1 + l2 + l3
+    rows: list[tuple[int, float, int, float, float]] = []
+    for (ja, va), (jb, vb) in pairs:
+        signs = (1.0, -1.0) if ja == jb else (0.0,)
+        for sign in signs:
+            rows.append((ja, va, jb, vb, sign))
+    va_m = np.array([r[1] for r in rows])
+    vb_m = np.array([r[3] for r in rows])
+    sign_m = np.array([r[4] for r in rows])
+    # The members of one kind (the joints of both faces) share one closed form.
+    kinds = sorted({(r[0], r[2]) for r in rows})
+    kind_m = np.array([kinds.index((r[0], r[2])) for r in rows], dtype=np.intp)
+
+    def corners(t: Array, member: IntArray, ja: int, jb: int) -> Array:
+        # The members on faces of joints ja and jb: the free joints ka, kb are fixed.
+        va, vb, sign = va_m[member], vb_m[member], sign_m[member]
+        ka, kb = 6 - locked - ja, 6 - locked - jb
+        cax, cay, ra, oa = _face_circle(links, locked, t, ja, va)
+        cbx, cby, rb, ob = _face_circle(links, locked, t, jb, vb)
+        dx, dy = cbx - cax, cby - cay
+        dist = np.hypot(dx, dy)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ux, uy = dx / dist, dy / dist
+            if ja == jb:
+                along = (dist**2 + ra**2 - rb**2) / (2 * dist)
+                h2 = ra**2 - along**2
+                ok = (dist > TANGENT_TOL * scale) & (h2 >= 0)
+                h = np.sqrt(np.where(ok, h2, 0.0))
+                px = cax + along * ux - sign * h * uy
+                py = cay + along * uy + sign * h * ux
+            else:
+                # The configuration on both faces (the box corner), mirrored.
+                q0: dict[int, Array | float] = {locked: t, ja: va, jb: vb}
+                a2 = q0[1] + q0[2]
+                a3 = a2 + q0[3]
+                p0x = l1 * np.cos(q0[1]) + l2 * np.cos(a2) + l3 * np.cos(a3)
+                p0y = l1 * np.sin(q0[1]) + l2 * np.sin(a2) + l3 * np.sin(a3)
+                along = (p0x - cax) * ux + (p0y - cay) * uy
+                px = 2 * (cax + along * ux) - p0x
+                py = 2 * (cay + along * uy) - p0y
+                ok = dist > TANGENT_TOL * scale
+        qa = np.arctan2(py - cay, px - cax) - oa
+        qb = np.arctan2(py - cby, px - cbx) - ob
+        ok &= in_interval(qa, ranges[ka - 1].lower, ranges[ka - 1].span)
+        ok &= in_interval(qb, ranges[kb - 1].lower, ranges[kb - 1].span)
+        q = np.empty(t.shape + (3,))
+        q[..., locked - 1] = t
+        q[..., ja - 1] = va
+        q[..., ka - 1] = qa
+        q[~ok] = np.nan
+        return q
+
+    def family(t: Array, member: IntArray) -> Array:
+        if len(kinds) == 1:
+            return corners(t, member, *kinds[0])
+        kind = kind_m[member]
+        first = kind[0] if len(kind) else 0
+        if np.all(kind == first):
+            return corners(t, member, *kinds[first])
+        q = np.empty((len(t), 3))
+        for k, (ja, jb) in enumerate(kinds):
+            at = np.flatnonzero(kind == k)
+            if len(at):
+                q[at] = corners(t[at], member[at], ja, jb)
+        return q
+
+    return family, [float(v) for v in sign_m]
+
+
+def _face_circle(
+    links: Sequence[float], locked: int, theta: Array, j: int, v: Array | float
+) -> tuple[Array | float, Array | float, Array, Array]:
+    """Circle traced by the free healthy joint with ``q_locked = theta`` and ``q_j = v``.
+
+    Returns the centre's coordinates ``cx``, ``cy``, the radius and the angle
+    offset such that the free joint is ``phi - offset``; each an array shaped
+    like ``theta``, or a float where it does not depend on ``theta`` (this runs
+    thousands of times per region on small arrays, so it builds no stacked
+    arrays).
+    """
+    l1, l2, l3 = (float(x) for x in links)
+    k = 6 - locked - j
+    q: dict[int, Array | float] = {locked: theta, j: v}
+    if k == 1:  # the arm from joint 1 outward turns about the base
+        q2, q3 = q[2], q[3]
+        a3 = q2 + q3
+        px = l1 + l2 * np.cos(q2) + l3 * np.cos(a3)
+        py = l2 * np.sin(q2) + l3 * np.sin(a3)
+        return 0.0, 0.0, np.hypot(px, py), np.arctan2(py, px)
+    if k == 2:
+        q1, q3 = q[1], q[3]
+        vx, vy = l2 + l3 * np.cos(q3), l3 * np.sin(q3)
+        return l1 * np.cos(q1), l1 * np.sin(q1), np.hypot(vx, vy), q1 + np.arctan2(vy, vx)
+    q1, q2 = q[1], q[2]
+    a2 = q1 + q2
+    cx = l1 * np.cos(q1) + l2 * np.cos(a2)
+    cy = l1 * np.sin(q1) + l2 * np.sin(a2)
+    return cx, cy, np.full(np.shape(theta), l3), np.asarray(a2)
+
+
+def null_q1_curves(
+    links: Sequence[float], i: int, b1: float, ranges: Sequence[JointLimits], fam: str
+) -> list[ParamCurve]:
+    """``q1 = b1`` with ``nJ_i = 0`` (i = 2 or 3): curves parametrised by ``q_i``.
+
+    ``nJ_i = 0`` pins the other of (q2, q3) to one of two branches (``+ 0`` and
+    ``+ pi``), the two members of the family; each is kept where the pinned
+    joint lies in its range.
+    """
+    l1, l2, l3 = (float(v) for v in links)
+    other = 5 - i  # the joint pinned by nJ_i = 0: q3 for i = 2, q2 for i = 3
+    branches = np.array([0.0, _PI])
+    olim = ranges[other - 1]
+
+    def family(t: Array, member: IntArray) -> Array:
+        branch = branches[member]
+        if i == 2:  # (l2 + l1 cos q2) sin q3 + l1 sin q2 cos q3 = 0
+            pinned = np.arctan2(-l1 * np.sin(t), l2 + l1 * np.cos(t)) + branch
+        else:  # (l2 + l3 cos q3) sin q2 + l3 sin q3 cos q2 = 0
+            pinned = np.arctan2(-l3 * np.sin(t), l2 + l3 * np.cos(t)) + branch
+        ok = in_interval(pinned, olim.lower, olim.span)
+        q = np.empty(np.shape(t) + (3,))
+        q[..., 0] = b1
+        q[..., i - 1] = t
+        q[..., other - 1] = np.where(ok, pinned, np.nan)
+        return q
+
+    lim = ranges[i - 1]
+    runs = family_runs(family, [fam, fam], links, lim.lower, lim.lower + lim.span)
+    return [c for member in runs for c in member]
+
+
+def family_runs(
+    family: FamilyFunction,
+    fams: Sequence[str],
+    links: Sequence[float],
+    t0: float,
+    t1: float,
+    samples: int = RUN_SAMPLES,
+) -> list[list[ParamCurve]]:
+    """Split ``[t0, t1]`` into the runs where each member of ``family`` is finite.
+
+    The members are sampled together (one call), and every run end inside the
+    range is refined by one multi-section search for all of them
+    (:func:`~ftws.searches.section_search`, ``2**-VALID_BISECT_STEPS`` of the
+    sample gap, keeping the last valid parameter). ``fams`` names each
+    member's candidate case. Returns, per member, its curves (runs longer than
+    MERGE_TOL), each with a :class:`~ftws.curves.FamilyMember` of the family.
+    """
+    lengths = (float(links[0]), float(links[1]), float(links[2]))
+    forward = functools.partial(forward_kinematics, lengths)
+    scale = float(sum(lengths))
+    n = len(fams)
+    ts = np.linspace(t0, t1, samples)
+    tt = np.tile(ts, n)
+    owner = np.repeat(np.arange(n), samples)
+    valid = np.all(np.isfinite(family(tt, owner)), axis=-1).reshape(n, samples)
+    # Runs of valid samples, per member: starts where valid begins, stops where it ends.
+    padded = np.zeros((n, samples + 2), dtype=np.int8)
+    padded[:, 1:-1] = valid
+    edge = np.diff(padded, axis=1)
+    start_m, starts = np.nonzero(edge == 1)
+    stop_m, stops = np.nonzero(edge == -1)
+    stops = stops - 1
+    # Ends inside the range are refined: from the valid sample toward its invalid neighbour.
+    inner_lo = starts > 0
+    inner_hi = stops < samples - 1
+    good = np.concatenate([ts[starts[inner_lo]], ts[stops[inner_hi]]])
+    bad = np.concatenate([ts[starts[inner_lo] - 1], ts[stops[inner_hi] + 1]])
+    who = np.concatenate([start_m[inner_lo], stop_m[inner_hi]])
+
+    def still_valid(t: Array, bracket: IntArray) -> BoolArray:
+        return np.all(np.isfinite(family(t, who[bracket])), axis=-1)
+
+    refined = section_search(still_valid, good, bad, VALID_BISECT_STEPS)[0]
+    lo_all = ts[starts].copy()
+    hi_all = ts[stops].copy()
+    n_lo = int(inner_lo.sum())
+    lo_all[inner_lo] = refined[:n_lo]
+    hi_all[inner_hi] = refined[n_lo:]
+    funcs = [FamilyMember(family, m) for m in range(n)]
+    out: list[list[ParamCurve]] = [[] for _ in range(n)]
+    for m, lo, hi in zip(start_m.tolist(), lo_all.tolist(), hi_all.tolist()):
+        if hi - lo > MERGE_TOL:
+            out[m].append(
+                ParamCurve(
+                    func=funcs[m], forward=forward, scale=scale, t0=lo, t1=hi, family=fams[m]
+                )
+            )
+    return out

@@ -28,7 +28,16 @@ import numpy as np
 import numpy.typing as npt
 
 from .angles import interval_offset
-from .curves import Arc, ConfigFunction, Curve, ForwardMap, ParamCurve, Piece, restrict_curve
+from .curves import (
+    Arc,
+    ConfigFunction,
+    Curve,
+    ForwardMap,
+    ParamCurve,
+    Piece,
+    batch_key,
+    restrict_curve,
+)
 from .meetings import (
     arc_meetings,
     arc_param,
@@ -198,11 +207,11 @@ def split_into_pieces(
     near_boxes = curve_boxes_near(curves, scale) if n - len(arc_idx) > 1 else None
     # Meetings with arcs, for the curves that share a func (and so the arcs they
     # must meet: those of other groups) together.
-    batches: dict[tuple[int, int], list[int]] = {}
+    batches: dict[tuple[int, int, int], list[int]] = {}
     for a, ca in enumerate(curves):
         if isinstance(ca, ParamCurve):
-            batches.setdefault((id(ca.func), label[a]), []).append(a)
-    for (_, own), members_of in batches.items():
+            batches.setdefault((*batch_key(ca), label[a]), []).append(a)
+    for (_, _, own), members_of in batches.items():
         others = arc_idx if own < 0 else [k for k in arc_idx if label[k] != own]
         other_arcs = [c for k in others if isinstance(c := curves[k], Arc)]
         batch = [c for a in members_of if isinstance(c := curves[a], ParamCurve)]

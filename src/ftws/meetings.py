@@ -27,7 +27,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .angles import angle_offset
-from .curves import Arc, Curve, ParamCurve
+from .curves import Arc, Curve, ParamCurve, batch_points
 from .tolerances import (
     ANGLE_TOL,
     ARC_COARSE_ERROR,
@@ -331,7 +331,7 @@ def _roots_and_minima(
     hi_min: Array,
     idx_min: IntArray,
     tol: float,
-) -> tuple[tuple[Array, IntArray] | None, tuple[Array, IntArray, IntArray] | None]:
+) -> tuple[tuple[Array, IntArray] | None, tuple[Array, IntArray] | None]:
     """Roots of ``g(t, idx)`` in sign-change brackets and its near-zero local minima, together.
 
     The roots by Illinois false position (up to ROOT_ITERS steps, each bracket
@@ -340,8 +340,8 @@ def _roots_and_minima(
     hi_min]`` (SECTIONS points each, keeping the two sub-intervals beside the
     smallest: ``8**-12``, finer than 40 golden-section steps), kept where
     ``|g| <= tol``. Every step evaluates ``g`` once for all brackets and
-    section points. Returns ``(t, idx)`` of the roots and ``(t, idx, which)``
-    of the minima kept (``which`` indexes ``lo_min``), None where there are none.
+    section points. Returns ``(t, idx)`` of the roots and of the minima kept,
+    None where there are none.
     """
     if brackets:
         lo = np.concatenate([b[0] for b in brackets]).astype(float)
@@ -414,28 +414,27 @@ def _roots_and_minima(
     if n_m:
         best = 0.5 * (mlo + mhi)
         near = np.abs(g(best, idx_min)) <= tol
-        minima = (best[near], idx_min[near], np.flatnonzero(near))
+        minima = (best[near], idx_min[near])
     return roots, minima
 
 
 def curve_arc_params(
     curves: Sequence[ParamCurve], arcs: Sequence[Arc], scale: float
 ) -> list[list[list[tuple[float, float]]]]:
-    """Meeting points of curves that share one ``func`` with each of several arcs.
+    """Meeting points of curves of one :func:`~ftws.curves.batch_key` with each of several arcs.
 
     ``g(s) = |a(s) - centre| - radius`` is exact, so crossings are its sign
     changes (refined by false position) and tangencies its near-zero local
     minima (refined by multi-section search); each is kept where it lies on
     the arc. All arcs are refined together, and the curves' coarse samples are
     searched side by side (no bracket spans two curves) so that every
-    refinement step evaluates the shared ``func`` once for all of them (the
-    runs of one corner trace, the pieces of one curve). Returns, per curve,
+    refinement step evaluates the shared ``func`` or family once for all of
+    them (the runs of the corner traces of a region, the pieces of one curve). Returns, per curve,
     the meetings ``(t_curve, t_arc)`` with each arc.
     """
     out: list[list[list[tuple[float, float]]]] = [[[] for _ in arcs] for _ in curves]
     if not arcs or not curves:
         return out
-    first = curves[0]
     coarse = [_coarse(c, ARC_COARSE_ERROR * scale) for c in curves]
     ts = np.concatenate([c[0] for c in coarse])
     pts = np.concatenate([c[1] for c in coarse])
@@ -445,10 +444,13 @@ def curve_arc_params(
     rad = np.array([arc.radius for arc in arcs])
     vals = np.hypot(pts[:, None, 0] - cen[None, :, 0], pts[:, None, 1] - cen[None, :, 1]) - rad
     on = MEETING_TOL * scale
+    n_arcs = len(arcs)
 
     def g(t: Array, idx: IntArray) -> Array:
-        p = first.point(t)
-        return np.hypot(p[:, 0] - cen[idx, 0], p[:, 1] - cen[idx, 1]) - rad[idx]
+        # idx = curve * n_arcs + arc: the signed distance of that curve to that circle.
+        arc = idx % n_arcs
+        p = batch_points(curves, t, idx // n_arcs)
+        return np.hypot(p[:, 0] - cen[arc, 0], p[:, 1] - cen[arc, 1]) - rad[arc]
 
     found_t: list[Array] = []
     found_i: list[IntArray] = []
@@ -459,11 +461,11 @@ def curve_arc_params(
     found_c.append(owner[ki])
     # Brackets of sign changes for the root finder: (lo, hi, g(lo), g(hi), arc index).
     brackets: list[tuple[Array, Array, Array, Array, IntArray]] = []
-    bracket_c: list[IntArray] = []
     ki, ai = np.nonzero((np.sign(vals[:-1]) * np.sign(vals[1:]) < 0) & pair[:, None])
     if len(ki):
-        brackets.append((ts[ki], ts[ki + 1], vals[ki, ai], vals[ki + 1, ai], ai))
-        bracket_c.append(owner[ki])
+        brackets.append(
+            (ts[ki], ts[ki + 1], vals[ki, ai], vals[ki + 1, ai], owner[ki] * n_arcs + ai)
+        )
     # A sample on the circle (often the curve's end, where it meets the arc) hides
     # a crossing between it and its neighbour: sample such intervals finer.
     zero = np.abs(vals) <= on
@@ -471,13 +473,13 @@ def curve_arc_params(
     if len(ki):
         frac = np.linspace(0.0, 1.0, ZERO_END_SAMPLES + 2)
         tt = ts[ki, None] + frac[None] * (ts[ki + 1] - ts[ki])[:, None]
-        gv = g(tt.ravel(), np.repeat(ai, len(frac))).reshape(tt.shape)
+        gv = g(tt.ravel(), np.repeat(owner[ki] * n_arcs + ai, len(frac))).reshape(tt.shape)
         gv[:, 0], gv[:, -1] = vals[ki, ai], vals[ki + 1, ai]
         live = np.abs(gv) > on
         r, c = np.nonzero(live[:, :-1] & live[:, 1:] & (np.sign(gv[:, :-1]) != np.sign(gv[:, 1:])))
         if len(r):
-            brackets.append((tt[r, c], tt[r, c + 1], gv[r, c], gv[r, c + 1], ai[r]))
-            bracket_c.append(owner[ki[r]])
+            idx = owner[ki[r]] * n_arcs + ai[r]
+            brackets.append((tt[r, c], tt[r, c + 1], gv[r, c], gv[r, c + 1], idx))
     # Near-zero local minima of |g| (tangencies) for the multi-section search.
     absv = np.abs(vals)
     gk = np.zeros(0, dtype=np.intp)
@@ -492,21 +494,20 @@ def curve_arc_params(
         )
         gk, ga = np.nonzero(mid_ok)
         gk = gk + 1
-    roots, tangent = _roots_and_minima(g, brackets, ts[gk - 1], ts[gk + 1], ga, on)
-    if roots is not None:
-        found_t.append(roots[0])
-        found_i.append(roots[1])
-        found_c.append(np.concatenate(bracket_c))
-    if tangent is not None:
-        found_t.append(tangent[0])
-        found_i.append(tangent[1])
-        found_c.append(owner[gk][tangent[2]])
+    roots, tangent = _roots_and_minima(
+        g, brackets, ts[gk - 1], ts[gk + 1], owner[gk] * n_arcs + ga, on
+    )
+    for found in (roots, tangent):
+        if found is not None:
+            found_t.append(found[0])
+            found_i.append(found[1] % n_arcs)
+            found_c.append(found[1] // n_arcs)
     t_all = np.concatenate(found_t)
     i_all = np.concatenate(found_i)
     c_all = np.concatenate(found_c)
     if len(t_all) == 0:
         return out
-    p_all = first.point(t_all)
+    p_all = batch_points(curves, t_all, c_all)
     for t, i, k, p in zip(t_all.tolist(), i_all.tolist(), c_all.tolist(), p_all.tolist()):
         arc = arcs[i]
         phi = math.atan2(p[1] - arc.center[1], p[0] - arc.center[0])

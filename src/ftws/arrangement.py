@@ -43,9 +43,8 @@ from .meetings import (
     arc_param,
     curve_arc_params,
     curve_boxes_near,
-    curve_curve_params,
+    curve_meetings,
     intersection_params,
-    self_crossing_params,
 )
 from .searches import section_search
 from .tolerances import (
@@ -220,21 +219,25 @@ def split_into_pieces(
                 for ta, tb in hits:
                     cuts[a].append(ta)
                     cuts[k].append(tb)
-    for a in range(n):
-        ca = curves[a]
-        if not isinstance(ca, ParamCurve):
-            continue
+    # Self-crossings and meetings of curves that are not circles, refined together.
+    param_idx = [k for k, c in enumerate(curves) if isinstance(c, ParamCurve)]
+    params = [c for c in curves if isinstance(c, ParamCurve)]
+    pairs: list[tuple[int, int]] = []
+    for pa_, a in enumerate(param_idx):
         own = label[a]
         if own < 0:
-            cuts[a].extend(self_crossing_params(ca, scale))
-        for b in range(a + 1, n):
-            cb = curves[b]
+            pairs.append((pa_, pa_))
+        for pb_ in range(pa_ + 1, len(param_idx)):
+            b = param_idx[pb_]
             if own >= 0 and label[b] == own:
                 continue
-            if isinstance(cb, ParamCurve) and near_boxes is not None and near_boxes[a, b]:
-                for ta, tb in curve_curve_params(ca, cb, scale):
-                    cuts[a].append(ta)
-                    cuts[b].append(tb)
+            if near_boxes is not None and near_boxes[a, b]:
+                pairs.append((pa_, pb_))
+    for (pa_, pb_), hits in zip(pairs, curve_meetings(params, pairs, scale)):
+        a, b = param_idx[pa_], param_idx[pb_]
+        for ta, tb in hits:
+            cuts[a].append(ta)
+            cuts[b].append(tb)
     # Arcs on one circle must be cut at the same angles, or their shared pieces
     # would not line up (tangencies are ill-conditioned: each arc finds its own).
     members: dict[int, list[int]] = {}

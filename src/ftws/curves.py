@@ -38,6 +38,7 @@ __all__ = [
     "Arc",
     "ConfigFunction",
     "Curve",
+    "CurveBatch",
     "FamilyFunction",
     "FamilyMember",
     "ForwardMap",
@@ -413,6 +414,67 @@ def batch_points(curves: Sequence[ParamCurve], t: Array, which: IntArray) -> Arr
 def _member(curve: ParamCurve) -> int:
     func = curve.func
     return func.member if isinstance(func, FamilyMember) else 0
+
+
+class CurveBatch:
+    """Many ParamCurves evaluated together: one call per :func:`batch_key` for any entries.
+
+    ``points(t, rows)`` gives the points of ``curves[rows[k]]`` at ``t[k]``;
+    ``points_and_tangents`` adds the tangents of :meth:`ParamCurve.tangent`
+    (the same float operations, so the same values). The grouping is worked
+    out once, so that an iterative search over many curves (the meeting
+    refinement of a whole region) pays a few numpy calls per family and step.
+
+    Examples
+    --------
+    >>> line = ParamCurve(lambda t: np.stack([t, 2 * t], -1), lambda q: q, 1.0, 0.0, 1.0, "")
+    >>> batch = CurveBatch([line, restrict_curve(line, 0.5, 1.0)])
+    >>> batch.points(np.array([0.25, 0.75]), np.array([0, 1])).tolist()
+    [[0.25, 0.5], [0.75, 1.5]]
+    """
+
+    def __init__(self, curves: Sequence[ParamCurve]) -> None:
+        self.t0 = np.array([c.t0 for c in curves], dtype=float)
+        self.t1 = np.array([c.t1 for c in curves], dtype=float)
+        self.h = TANGENT_STEP * np.maximum(1.0, self.t1 - self.t0)
+        groups: dict[tuple[int, int], list[int]] = {}
+        for k, c in enumerate(curves):
+            groups.setdefault(batch_key(c), []).append(k)
+        self._group = np.zeros(len(curves), dtype=np.intp)
+        self._heads: list[ParamCurve] = []
+        for g, idx in enumerate(groups.values()):
+            self._group[idx] = g
+            self._heads.append(curves[idx[0]])
+        self._members = np.array([_member(c) for c in curves], dtype=np.intp)
+
+    def _eval(self, g: int, t: Array, rows: IntArray) -> Array:
+        head = self._heads[g]
+        func = head.func
+        if isinstance(func, FamilyMember):
+            return head.forward(func.family(t, self._members[rows]))
+        return head.forward(func(t))
+
+    def points(self, t: Array, rows: IntArray) -> Array:
+        """Points of ``curves[rows[k]]`` at ``t[k]``, shape (M, 2)."""
+        if len(self._heads) == 1:
+            return self._eval(0, t, rows)
+        out = np.empty((len(t), 2))
+        group = self._group[rows]
+        for g in range(len(self._heads)):
+            at = np.flatnonzero(group == g)
+            if len(at):
+                out[at] = self._eval(g, t[at], rows[at])
+        return out
+
+    def points_and_tangents(self, t: Array, rows: IntArray) -> tuple[Array, Array]:
+        """:meth:`points` and the tangents (central differences, as :meth:`ParamCurve.tangent`)."""
+        h, t0, t1 = self.h[rows], self.t0[rows], self.t1[rows]
+        ta = np.clip(t - h, t0, t1)
+        tb = np.clip(t + h, t0, t1)
+        n = len(t)
+        p = self.points(np.concatenate([t, ta, tb]), np.concatenate([rows, rows, rows]))
+        d = (tb - ta)[:, None]
+        return p[:n], (p[2 * n :] - p[n : 2 * n]) / np.where(d > 0, d, 1.0)
 
 
 def param_points_and_tangents(

@@ -27,7 +27,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .angles import angle_offset
-from .curves import Arc, Curve, ParamCurve, batch_points
+from .curves import Arc, Curve, CurveBatch, ParamCurve, batch_points
 from .tolerances import (
     ANGLE_TOL,
     ARC_COARSE_ERROR,
@@ -64,6 +64,7 @@ __all__ = [
     "curve_boxes_near",
     "curve_arc_params",
     "curve_curve_params",
+    "curve_meetings",
     "intersection_params",
     "self_crossing_params",
 ]
@@ -152,19 +153,25 @@ def curve_boxes_near(curves: Sequence[Curve], scale: float) -> npt.NDArray[np.bo
     return ~(apart | apart.T)
 
 
-def curve_curve_params(a: Curve, b: Curve, scale: float) -> list[tuple[float, float]]:
-    """Meeting points involving a non-circular curve, crossings and tangencies alike.
+def curve_curve_params(a: ParamCurve, b: ParamCurve, scale: float) -> list[tuple[float, float]]:
+    """Meeting points of two curves that are not circles, crossings and tangencies alike.
 
     Local minima of the distance from ``a``'s samples to ``b`` that come close
     to zero are refined by least squares on both parameters; a refined gap
-    below ``MEETING_TOL * scale`` is a meeting point.
+    below ``MEETING_TOL * scale`` is a meeting point (see :func:`curve_meetings`).
     """
+    return curve_meetings([a, b], [(0, 1)], scale)[0]
+
+
+def _pair_seeds(a: ParamCurve, b: ParamCurve, scale: float) -> tuple[Array, Array]:
+    """Starts ``(s, t)`` of the meeting refinement of ``a`` and ``b``: near local minima."""
+    none = np.zeros(0)
     coarse = CURVE_COARSE_ERROR * scale
     ta, pa = _coarse(a, coarse)
     tb, pb = _coarse(b, coarse)
     # Cheap rejection: bounding boxes apart.
     if (pa.min(0) > pb.max(0) + 2 * coarse).any() or (pb.min(0) > pa.max(0) + 2 * coarse).any():
-        return []
+        return none, none
     step = float(np.hypot(*np.diff(pa, axis=0).T).max()) if len(pa) > 1 else 0.0
     reach = 2 * coarse + 0.5 * step
     # Only points of a within `reach` of b's box can be near b, and only segments
@@ -184,19 +191,58 @@ def curve_curve_params(a: Curve, b: Curve, scale: float) -> list[tuple[float, fl
     right = np.concatenate([dist[1:], [np.inf]])
     seeds = np.flatnonzero(near & (dist <= left) & (dist <= right))
     if len(seeds) == 0:
-        return []
+        return none, none
     nearest = np.argmin(
         np.hypot(pb[None, :, 0] - pa[seeds, None, 0], pb[None, :, 1] - pa[seeds, None, 1]), axis=1
     )
-    s_, t_ = _refine_meeting(a, b, ta[seeds], tb[nearest])
-    gap = a.point(s_) - b.point(t_)
+    return ta[seeds], tb[nearest]
+
+
+def curve_meetings(
+    curves: Sequence[ParamCurve], pairs: Sequence[tuple[int, int]], scale: float
+) -> list[list[tuple[float, float]]]:
+    """Meeting points of many pairs of curves that are not circles, refined together.
+
+    A pair ``(i, j)``, ``i != j``, gives the meetings ``(s, t)`` of
+    ``curves[i](s) = curves[j](t)`` (seeded by the near local minima of the
+    distance between coarse polylines, see :func:`curve_curve_params`); a pair
+    ``(i, i)`` the self-crossings ``s < t`` of ``curves[i]`` (seeded by
+    crossing chords, see :func:`self_crossing_params`). Every start of every
+    pair is refined in one Levenberg-Marquardt loop (each pair stopping where
+    it would alone), its curves evaluated one family at a time
+    (:class:`~ftws.curves.CurveBatch`). Returns, per pair, its meetings.
+    """
+    out: list[list[tuple[float, float]]] = [[] for _ in pairs]
+    found: list[tuple[Array, Array]] = []
+    for i, j in pairs:
+        if i == j:
+            found.append(_self_seeds(curves[i], scale))
+        else:
+            found.append(_pair_seeds(curves[i], curves[j], scale))
+    sizes = np.array([len(s0) for s0, _ in found], dtype=np.intp)
+    if sizes.sum() == 0:
+        return out
+    batch = CurveBatch(curves)
+    which = np.repeat(np.arange(len(pairs)), sizes)
+    ia = np.repeat(np.array([i for i, _ in pairs], dtype=np.intp), sizes)
+    ib = np.repeat(np.array([j for _, j in pairs], dtype=np.intp), sizes)
+    s0 = np.concatenate([f[0] for f in found])
+    t0 = np.concatenate([f[1] for f in found])
+    s_, t_ = _refine_meetings(batch, ia, ib, s0, t0, which)
+    n = len(s_)
+    both = batch.points(np.concatenate([s_, t_]), np.concatenate([ia, ib]))
+    gap = both[:n] - both[n:]
     ok = np.hypot(gap[:, 0], gap[:, 1]) < MEETING_TOL * scale
-    out: list[tuple[float, float]] = []
-    for sv, tv in zip(s_[ok], t_[ok]):
-        if not any(
-            abs(sv - s0) < MEETING_PARAM_TOL and abs(tv - t0) < MEETING_PARAM_TOL for s0, t0 in out
+    self_pair = ia == ib
+    ok &= ~self_pair | (np.abs(s_ - t_) > SELF_PARAM_GAP)
+    for k, sv, tv, is_self in zip(
+        which[ok].tolist(), s_[ok].tolist(), t_[ok].tolist(), self_pair[ok].tolist()
+    ):
+        hits = out[k]
+        if is_self or not any(
+            abs(sv - s1) < MEETING_PARAM_TOL and abs(tv - t1) < MEETING_PARAM_TOL for s1, t1 in hits
         ):
-            out.append((float(sv), float(tv)))
+            hits.append((sv, tv))
     return out
 
 
@@ -233,13 +279,20 @@ def self_crossing_params(a: ParamCurve, scale: float) -> list[float]:
     """Parameters where a curve crosses itself (both of each pair).
 
     Non-adjacent chords of a fine polyline that cross seed a refinement of
-    ``a(s) = a(t)``, ``s < t``.
+    ``a(s) = a(t)``, ``s < t`` (see :func:`curve_meetings`).
     """
+    hits = curve_meetings([a], [(0, 0)], scale)[0]
+    return [s for s, _ in hits] + [t for _, t in hits]
+
+
+def _self_seeds(a: ParamCurve, scale: float) -> tuple[Array, Array]:
+    """Starts ``(s, t)`` of the self-crossing refinement: crossing chords of a fine polyline."""
+    none = np.zeros(0)
     ts, pts = _coarse(a, SELF_COARSE_ERROR * scale)
     p0, p1 = pts[:-1], pts[1:]
     m = len(p0)
     if m < 3:
-        return []
+        return none, none
     d = p1 - p0
     i, j = _chord_pairs(p0, p1, CHORD_BOX_SLACK * scale)
     r, q = d[i], d[j]
@@ -250,14 +303,9 @@ def self_crossing_params(a: ParamCurve, scale: float) -> list[float]:
         v = (w[:, 0] * r[:, 1] - w[:, 1] * r[:, 0]) / den
     hit = (den != 0) & (u >= 0) & (u <= 1) & (v >= 0) & (v <= 1)
     if not hit.any():
-        return []
+        return none, none
     i, j, u, v = i[hit], j[hit], u[hit], v[hit]
-    s0 = ts[i] + u * (ts[i + 1] - ts[i])
-    t0 = ts[j] + v * (ts[j + 1] - ts[j])
-    s_, t_ = _refine_meeting(a, a, s0, t0)
-    gap = a.point(s_) - a.point(t_)
-    ok = (np.hypot(gap[:, 0], gap[:, 1]) < MEETING_TOL * scale) & (np.abs(s_ - t_) > SELF_PARAM_GAP)
-    return [float(v) for v in np.concatenate([s_[ok], t_[ok]])]
+    return ts[i] + u * (ts[i + 1] - ts[i]), ts[j] + v * (ts[j + 1] - ts[j])
 
 
 def _coarse(curve: Curve, max_error: float) -> tuple[Array, Array]:
@@ -265,62 +313,93 @@ def _coarse(curve: Curve, max_error: float) -> tuple[Array, Array]:
     return curve.coarse(max_error)
 
 
-def _refine_meeting(
-    a: Curve, b: Curve, s: Array, t: Array, iters: int = REFINE_MEETING_ITERS
+def _refine_meetings(
+    batch: CurveBatch,
+    ia: IntArray,
+    ib: IntArray,
+    s: Array,
+    t: Array,
+    group: IntArray,
+    iters: int = REFINE_MEETING_ITERS,
 ) -> tuple[Array, Array]:
-    """Levenberg-Marquardt on ``a(s) - b(t) = 0`` for a batch of starts, within both ranges.
+    """Levenberg-Marquardt on ``a(s) - b(t) = 0`` for starts of many curve pairs at once.
 
-    Converges quadratically at a crossing and linearly at a tangency.
+    Start ``k`` refines ``batch`` entries ``ia[k]`` and ``ib[k]`` (within both
+    ranges); ``group`` (non-decreasing) numbers the pairs. Each group has its
+    own extent and stops, as if refined alone, once every start of it has met
+    (gap ~ 1e-14 of the extent) or stalled far from a meeting. Converges
+    quadratically at a crossing and linearly at a tangency.
     """
     s, t = s.astype(float).copy(), t.astype(float).copy()
-    lam = np.full(len(s), LM_DAMPING_START)
-    pa, ja = a.point_and_tangent(s)
-    pb, jb = b.point_and_tangent(t)
-    jb = -jb
-    scale2 = float(np.ptp(np.concatenate([pa, pb]), axis=0).max() + 1.0) ** 2
+    n = len(s)
+    lam = np.full(n, LM_DAMPING_START)
+    lo_s, hi_s = batch.t0[ia], batch.t1[ia]
+    lo_t, hi_t = batch.t0[ib], batch.t1[ib]
+    both = np.concatenate([ia, ib])
+    p, jac = batch.points_and_tangents(np.concatenate([s, t]), both)
+    pa, pb, ja, jb = p[:n], p[n:], jac[:n], -jac[n:]
+    # Each group's extent (as the ptp of its points over both curves).
+    heads = np.flatnonzero(np.concatenate([[True], group[1:] != group[:-1]]))
+    lo = np.minimum(np.minimum.reduceat(pa, heads, axis=0), np.minimum.reduceat(pb, heads, axis=0))
+    hi = np.maximum(np.maximum.reduceat(pa, heads, axis=0), np.maximum.reduceat(pb, heads, axis=0))
+    extent = ((hi - lo).max(axis=1) + 1.0) ** 2
+    scale2 = extent[np.searchsorted(heads, np.arange(n), side="right") - 1]
     g = pa - pb
     err = np.einsum("ij,ij->i", g, g)
     history = [err]
+    live = np.arange(n)  # the starts of the groups still refining
     for _ in range(iters):
-        a11 = np.einsum("ij,ij->i", ja, ja)
-        a22 = np.einsum("ij,ij->i", jb, jb)
-        a12 = np.einsum("ij,ij->i", ja, jb)
-        r1 = np.einsum("ij,ij->i", ja, g)
-        r2 = np.einsum("ij,ij->i", jb, g)
-        d11 = a11 + lam * (a11 + TINY)
-        d22 = a22 + lam * (a22 + TINY)
+        lv = lam[live]
+        jal, jbl, gl = ja[live], jb[live], g[live]
+        a11 = np.einsum("ij,ij->i", jal, jal)
+        a22 = np.einsum("ij,ij->i", jbl, jbl)
+        a12 = np.einsum("ij,ij->i", jal, jbl)
+        r1 = np.einsum("ij,ij->i", jal, gl)
+        r2 = np.einsum("ij,ij->i", jbl, gl)
+        d11 = a11 + lv * (a11 + TINY)
+        d22 = a22 + lv * (a22 + TINY)
         det = d11 * d22 - a12 * a12
         det = np.where(np.abs(det) > 0, det, TINY)
         ds = -(d22 * r1 - a12 * r2) / det
         dt = -(d11 * r2 - a12 * r1) / det
-        ns = np.clip(s + ds, a.t0, a.t1)
-        nt = np.clip(t + dt, b.t0, b.t1)
-        # Points and tangents at the new parameters in one evaluation per curve:
+        ns = np.clip(s[live] + ds, lo_s[live], hi_s[live])
+        nt = np.clip(t[live] + dt, lo_t[live], hi_t[live])
+        # Points and tangents at the new parameters in one evaluation per family:
         # the tangents serve the next step wherever the new point is accepted.
-        pa, nja = a.point_and_tangent(ns)
-        pb, njb = b.point_and_tangent(nt)
-        ng = pa - pb
+        m = len(live)
+        p, jac = batch.points_and_tangents(
+            np.concatenate([ns, nt]), np.concatenate([ia[live], ib[live]])
+        )
+        ng = p[:m] - p[m:]
         nerr = np.einsum("ij,ij->i", ng, ng)
-        better = nerr < err
-        s = np.where(better, ns, s)
-        t = np.where(better, nt, t)
-        ja = np.where(better[:, None], nja, ja)
-        jb = np.where(better[:, None], -njb, jb)
-        g = np.where(better[:, None], ng, g)
-        err = np.where(better, nerr, err)
-        lam = np.where(better, lam * 0.3, lam * 10.0)
+        better = nerr < err[live]
+        s[live] = np.where(better, ns, s[live])
+        t[live] = np.where(better, nt, t[live])
+        ja[live] = np.where(better[:, None], jac[:m], jal)
+        jb[live] = np.where(better[:, None], -jac[m:], jbl)
+        g[live] = np.where(better[:, None], ng, gl)
+        err = err.copy()
+        err[live] = np.where(better, nerr, err[live])
+        lam[live] = np.where(better, lv * 0.3, lv * 10.0)
         # A start far from a meeting (gap above 1e-7 of the scale, 100 times what a
         # meeting may keep) that gained less than 1e-4 of its squared gap in the last
         # STALL_STEPS steps would need thousands more to meet: it has stalled
         # (typically pinned at a curve's end beside the other curve).
         history.append(err)
-        stalled = np.zeros(len(s), dtype=bool)
+        el, sl = err[live], scale2[live]
+        stalled = np.zeros(m, dtype=bool)
         if len(history) > STALL_STEPS:
-            old = history[-1 - STALL_STEPS]
-            stalled = (err > STALL_GAP2 * scale2) & (err > (1.0 - STALL_GAIN) * old)
-        # Stop once every start has met (gap ~ 1e-14) or stalled far from a meeting.
-        if np.all((err < REFINED_GAP2 * scale2) | (lam > LM_DAMPING_STALL) | stalled):
+            old = history[-1 - STALL_STEPS][live]
+            stalled = (el > STALL_GAP2 * sl) & (el > (1.0 - STALL_GAIN) * old)
+        # A group stops once every start of it has met (gap ~ 1e-14) or stalled.
+        finished = (el < REFINED_GAP2 * sl) | (lam[live] > LM_DAMPING_STALL) | stalled
+        gl_ = group[live]
+        starts = np.flatnonzero(np.concatenate([[True], gl_[1:] != gl_[:-1]]))
+        done = np.logical_and.reduceat(finished, starts)
+        if done.all():
             break
+        if done.any():
+            live = live[np.repeat(~done, np.diff(np.append(starts, m)))]
     return s, t
 
 
@@ -525,9 +604,10 @@ def curve_arc_params(
 def intersection_params(a: Curve, b: Curve, scale: float) -> list[tuple[float, float]]:
     """Parameters ``(ta, tb)`` at which curves ``a`` and ``b`` meet.
 
-    Arcs meet in closed form; a curve that is not a circle is intersected as a
-    polyline and each crossing is refined by Newton's method on both
-    parameters.
+    Arcs meet in closed form; a curve that is not a circle meets an arc at the
+    roots and near-zero minima of its exact signed distance to the circle,
+    and another such curve where their coarse polylines come close, refined
+    by least squares on both parameters.
     """
     if isinstance(a, Arc) and isinstance(b, Arc):
         return [(_to_param(a, s), _to_param(b, t)) for s, t in _arc_arc_params(a, b, scale)]
@@ -535,6 +615,7 @@ def intersection_params(a: Curve, b: Curve, scale: float) -> list[tuple[float, f
         return curve_arc_params([a], [b], scale)[0][0]
     if isinstance(a, Arc) and isinstance(b, ParamCurve):
         return [(t, s) for s, t in curve_arc_params([b], [a], scale)[0][0]]
+    assert isinstance(a, ParamCurve) and isinstance(b, ParamCurve)
     return curve_curve_params(a, b, scale)
 
 

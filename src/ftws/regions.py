@@ -118,8 +118,14 @@ class Region:
     key: Hashable = None
 
 
-def _distance_to_curves(points: Array, curves: Sequence[Curve], scale: float) -> Array:
-    """Distance from each point to each curve, shape (N, C) (arcs exactly, others by polyline)."""
+def _distance_to_curves(
+    points: Array, curves: Sequence[Curve], scale: float, within: float = np.inf
+) -> Array:
+    """Distance from each point to each curve, shape (N, C) (arcs exactly, others by polyline).
+
+    Distances to curves that are not arcs beyond ``within`` may come back as
+    infinity (the polyline's box is farther than that from the point).
+    """
     out = np.empty((len(points), len(curves)))
     arcs = [k for k, c in enumerate(curves) if isinstance(c, Arc)]
     if arcs:
@@ -139,12 +145,20 @@ def _distance_to_curves(points: Array, curves: Sequence[Curve], scale: float) ->
             d = points[:, None, :] - e[None]
             ends.append(np.hypot(d[..., 0], d[..., 1]))
         out[:, arcs] = np.where(on, radial, np.minimum(ends[0], ends[1]))
-    for k, c in enumerate(curves):
-        if isinstance(c, Arc):
-            continue
-        _, poly = c.coarse(SIDE_POLYLINE_ERROR * scale)
-        seg = shapely.linestrings(poly)
-        out[:, k] = shapely.distance(shapely.points(points), seg)
+    others = [k for k, c in enumerate(curves) if not isinstance(c, Arc)]
+    if others:
+        polys = [curves[k].coarse(SIDE_POLYLINE_ERROR * scale)[1] for k in others]
+        lo = np.array([p.min(axis=0) for p in polys])
+        hi = np.array([p.max(axis=0) for p in polys])
+        # Only the (point, curve) pairs whose box is within reach are measured, in
+        # one shapely call; the others stay infinitely far.
+        gap = np.maximum(np.maximum(lo[None] - points[:, None], points[:, None] - hi[None]), 0.0)
+        pi, ci = np.nonzero(np.hypot(gap[..., 0], gap[..., 1]) <= within)
+        near = np.full((len(points), len(others)), np.inf)
+        if len(pi):
+            lines = np.array([shapely.linestrings(p) for p in polys])
+            near[pi, ci] = shapely.distance(shapely.points(points[pi]), lines[ci])
+        out[:, others] = near
     return out
 
 
@@ -179,7 +193,8 @@ def _side_tests(
         )
     norm = np.hypot(tan[:, 0], tan[:, 1])
     normal = np.stack([-tan[:, 1], tan[:, 0]], axis=-1) / np.where(norm > 0, norm, 1.0)[:, None]
-    dist = _distance_to_curves(mid, curves, scale)
+    # Only distances below EPS_MAX / EPS_FRACTION change an offset (it is clipped).
+    dist = _distance_to_curves(mid, curves, scale, 2.0 * EPS_MAX * scale / EPS_FRACTION)
     # The piece's own curve, and any lying on top of it: closer than the smallest
     # offset allows to stay on this side of (EPS_MIN / EPS_FRACTION), the two are
     # one boundary (nearly coincident circles from limits 1e-7 degrees apart).

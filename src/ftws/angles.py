@@ -12,6 +12,9 @@ from .tolerances import LIMITS_ROUNDING, TWO_PI
 
 __all__ = ["JointLimits", "wrap_angle", "interval_offset", "angle_offset", "in_interval"]
 
+#: Up to this many angles, :func:`interval_offset` reduces them all in one call.
+_SMALL = 64
+
 
 def wrap_angle(q: npt.ArrayLike) -> npt.NDArray[np.float64]:
     """Wrap angles in radians to the interval ``[-pi, pi)``.
@@ -33,9 +36,13 @@ def interval_offset(q: npt.ArrayLike, lower: npt.ArrayLike) -> npt.NDArray[np.fl
     >>> float(interval_offset(-np.pi / 2, np.pi / 2)) == np.pi
     True
     """
-    u = np.asarray(q, dtype=float) - np.asarray(lower, dtype=float)
+    u = np.subtract(q, lower, dtype=float)
+    if u.size <= _SMALL:
+        # A few entries: NaN costs nothing noticeable; infinities give NaN quietly.
+        with np.errstate(invalid="ignore"):
+            return np.mod(u, TWO_PI)
     finite = np.isfinite(u)
-    if u.ndim == 0 or finite.all():
+    if finite.all():
         return np.mod(u, TWO_PI)
     # np.mod is about ten times slower on NaN (often half of a breakpoint array):
     # reduce the finite entries only; the others stay NaN, as np.mod leaves them.

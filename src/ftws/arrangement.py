@@ -45,6 +45,7 @@ from .meetings import (
     curve_boxes_near,
     curve_meetings,
     intersection_params,
+    prefetch_samples,
 )
 from .searches import section_search
 from .tolerances import (
@@ -203,6 +204,7 @@ def split_into_pieces(
     if len(label) != n:
         raise ValueError(f"groups must give one label per curve ({n}), got {len(label)}")
     coincident = arc_meetings(arcs, scale, arc_idx, cuts)
+    prefetch_samples([c for c in curves if isinstance(c, ParamCurve)], scale)
     near_boxes = curve_boxes_near(curves, scale) if n - len(arc_idx) > 1 else None
     # Meetings with arcs, for the curves that share a func (and so the arcs they
     # must meet: those of other groups) together.

@@ -46,6 +46,7 @@ __all__ = [
     "Piece",
     "batch_key",
     "param_points_and_tangents",
+    "prefetch_coarse",
     "restrict_curve",
 ]
 
@@ -273,7 +274,7 @@ class ParamCurve:
 
     def coarse(self, max_error: float) -> tuple[Array, Array]:
         """Samples of the whole curve and their points, within ``max_error`` (cached)."""
-        key = f"coarse:{max_error!r}:{self.t0!r}:{self.t1!r}"
+        key = _coarse_key(self, max_error)
         if key not in self._cache:
             ts, pts = self.sampled_points(self.t0, self.t1, max_error, remember=True)
             self._cache[key] = np.concatenate([ts[:, None], pts], axis=1)
@@ -414,6 +415,80 @@ def batch_points(curves: Sequence[ParamCurve], t: Array, which: IntArray) -> Arr
 def _member(curve: ParamCurve) -> int:
     func = curve.func
     return func.member if isinstance(func, FamilyMember) else 0
+
+
+def _coarse_key(curve: ParamCurve, max_error: float) -> str:
+    return f"coarse:{max_error!r}:{curve.t0!r}:{curve.t1!r}"
+
+
+def prefetch_coarse(curves: Sequence[ParamCurve], max_error: float) -> None:
+    """Compute :meth:`ParamCurve.coarse` of many curves at once (one call per family and round).
+
+    The same samples as each curve's own :meth:`~ParamCurve.sampled_points`
+    (the refinement is per chord, so the curves refine side by side in one
+    array), kept in each curve's cache with every point evaluated, so that a
+    later coarser sampling of the curve evaluates nothing. Curves whose
+    sampling is cached already are skipped.
+    """
+    todo_curves = [c for c in curves if _coarse_key(c, max_error) not in c._cache]
+    if not todo_curves:
+        return
+    n = len(todo_curves)
+    batch = CurveBatch(todo_curves)
+    ts = np.concatenate([np.linspace(c.t0, c.t1, CURVE_START_SAMPLES) for c in todo_curves])
+    owner = np.repeat(np.arange(n, dtype=np.intp), CURVE_START_SAMPLES)
+    pts = batch.points(ts, owner)
+    seen_t, seen_p, seen_o = [ts], [pts], [owner]
+    count = np.full(n, CURVE_START_SAMPLES)
+    # Chords still to test: their start indices into ts (never across two curves).
+    todo = np.flatnonzero(owner[:-1] == owner[1:])
+    for _ in range(CURVE_REFINE_ROUNDS):
+        if len(todo) == 0:
+            break
+        mid = 0.5 * (ts[todo] + ts[todo + 1])
+        own = owner[todo]
+        pm = batch.points(mid, own)
+        seen_t.append(mid)
+        seen_p.append(pm)
+        seen_o.append(own)
+        p0, p1 = pts[todo], pts[todo + 1]
+        chord = p1 - p0
+        length = np.hypot(chord[:, 0], chord[:, 1])
+        rel = pm - p0
+        dev = np.abs(chord[:, 0] * rel[:, 1] - chord[:, 1] * rel[:, 0]) / np.where(
+            length > 0, length, 1.0
+        )
+        # A chord much shorter than its mid-point offset is a cusp-like end: refine it too.
+        dev = np.maximum(dev, np.where(length > 0, 0.0, np.hypot(rel[:, 0], rel[:, 1])))
+        bad = (dev > max_error) & ((ts[todo + 1] - ts[todo]) > MIN_PARAM_GAP)
+        bad &= count[own] <= CURVE_MAX_SAMPLES  # a curve past the most samples stops
+        # Insert the bad chords' mid-points after their starts; the two halves
+        # of each are the chords to test next.
+        at = todo[bad] + 1
+        ts = np.insert(ts, at, mid[bad])
+        pts = np.insert(pts, at, pm[bad], axis=0)
+        owner = np.insert(owner, at, own[bad])
+        count += np.bincount(own[bad], minlength=n)
+        new = at + np.arange(len(at))  # positions of the inserted points
+        todo = np.concatenate([new - 1, new])
+        todo.sort()
+    all_t = np.concatenate(seen_t)
+    all_p = np.concatenate(seen_p)
+    all_o = np.concatenate(seen_o)
+    order = np.lexsort((all_t, all_o))
+    all_t, all_p, all_o = all_t[order], all_p[order], all_o[order]
+    bounds = np.searchsorted(all_o, np.arange(n + 1))
+    cuts = np.searchsorted(owner, np.arange(n + 1))
+    for k, c in enumerate(todo_curves):
+        lo, hi = cuts[k], cuts[k + 1]
+        c._cache[_coarse_key(c, max_error)] = np.concatenate([ts[lo:hi, None], pts[lo:hi]], axis=1)
+        a, b = bounds[k], bounds[k + 1]
+        memo = np.concatenate([all_t[a:b, None], all_p[a:b]], axis=1)
+        old = c._cache.get("points")
+        if old is not None:
+            memo = np.concatenate([old, memo])
+            memo = memo[np.argsort(memo[:, 0], kind="stable")]
+        c._cache["points"] = memo
 
 
 class CurveBatch:

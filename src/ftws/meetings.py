@@ -27,7 +27,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .angles import angle_offset
-from .curves import Arc, Curve, CurveBatch, ParamCurve, batch_points
+from .curves import Arc, Curve, CurveBatch, ParamCurve, batch_points, prefetch_coarse
 from .tolerances import (
     ANGLE_TOL,
     ARC_COARSE_ERROR,
@@ -66,6 +66,7 @@ __all__ = [
     "curve_curve_params",
     "curve_meetings",
     "intersection_params",
+    "prefetch_samples",
     "self_crossing_params",
 ]
 
@@ -130,6 +131,17 @@ def _nearest_on_segments(points: Array, a0: Array, a1: Array) -> Array:
     foot = a0[None] + u[..., None] * d[None]
     dist = np.hypot(points[:, None, 0] - foot[..., 0], points[:, None, 1] - foot[..., 1])
     return dist.min(axis=1)
+
+
+def prefetch_samples(curves: Sequence[ParamCurve], scale: float) -> None:
+    """Sample every curve for the meeting searches at once (one call per family and round).
+
+    The finest of the searches' coarse polylines is sampled for all curves
+    together (:func:`~ftws.curves.prefetch_coarse`); the coarser ones then
+    reuse its points.
+    """
+    finest = min(ARC_COARSE_ERROR, CURVE_COARSE_ERROR, SELF_COARSE_ERROR)
+    prefetch_coarse(curves, finest * scale)
 
 
 def curve_boxes_near(curves: Sequence[Curve], scale: float) -> npt.NDArray[np.bool_]:

@@ -35,7 +35,6 @@ from .curves import (
     ForwardMap,
     ParamCurve,
     Piece,
-    batch_key,
     restrict_curve,
 )
 from .meetings import (
@@ -206,13 +205,13 @@ def split_into_pieces(
     coincident = arc_meetings(arcs, scale, arc_idx, cuts)
     prefetch_samples([c for c in curves if isinstance(c, ParamCurve)], scale)
     near_boxes = curve_boxes_near(curves, scale) if n - len(arc_idx) > 1 else None
-    # Meetings with arcs, for the curves that share a func (and so the arcs they
-    # must meet: those of other groups) together.
-    batches: dict[tuple[int, int, int], list[int]] = {}
+    # Meetings with arcs, for the curves of one group (and so the arcs they must
+    # meet: those of other groups) together.
+    batches: dict[int, list[int]] = {}
     for a, ca in enumerate(curves):
         if isinstance(ca, ParamCurve):
-            batches.setdefault((*batch_key(ca), label[a]), []).append(a)
-    for (_, _, own), members_of in batches.items():
+            batches.setdefault(label[a], []).append(a)
+    for own, members_of in batches.items():
         others = arc_idx if own < 0 else [k for k in arc_idx if label[k] != own]
         other_arcs = [c for k in others if isinstance(c := curves[k], Arc)]
         batch = [c for a in members_of if isinstance(c := curves[a], ParamCurve)]

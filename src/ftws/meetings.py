@@ -27,7 +27,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .angles import angle_offset
-from .curves import Arc, Curve, CurveBatch, ParamCurve, batch_points, prefetch_coarse
+from .curves import Arc, Curve, CurveBatch, ParamCurve, prefetch_coarse
 from .tolerances import (
     ANGLE_TOL,
     ARC_COARSE_ERROR,
@@ -512,20 +512,21 @@ def _roots_and_minima(
 def curve_arc_params(
     curves: Sequence[ParamCurve], arcs: Sequence[Arc], scale: float
 ) -> list[list[list[tuple[float, float]]]]:
-    """Meeting points of curves of one :func:`~ftws.curves.batch_key` with each of several arcs.
+    """Meeting points of several curves that are not circles with each of several arcs.
 
     ``g(s) = |a(s) - centre| - radius`` is exact, so crossings are its sign
     changes (refined by false position) and tangencies its near-zero local
     minima (refined by multi-section search); each is kept where it lies on
-    the arc. All arcs are refined together, and the curves' coarse samples are
-    searched side by side (no bracket spans two curves) so that every
-    refinement step evaluates the shared ``func`` or family once for all of
-    them (the runs of the corner traces of a region, the pieces of one curve). Returns, per curve,
-    the meetings ``(t_curve, t_arc)`` with each arc.
+    the arc. All curves and arcs are refined in one loop: the curves' coarse
+    samples are searched side by side (no bracket spans two curves), and
+    every refinement step evaluates each family of curves once for all its
+    brackets (:class:`~ftws.curves.CurveBatch`). Returns, per curve, the
+    meetings ``(t_curve, t_arc)`` with each arc.
     """
     out: list[list[list[tuple[float, float]]]] = [[[] for _ in arcs] for _ in curves]
     if not arcs or not curves:
         return out
+    batch = CurveBatch(curves)
     coarse = [_coarse(c, ARC_COARSE_ERROR * scale) for c in curves]
     ts = np.concatenate([c[0] for c in coarse])
     pts = np.concatenate([c[1] for c in coarse])
@@ -540,7 +541,7 @@ def curve_arc_params(
     def g(t: Array, idx: IntArray) -> Array:
         # idx = curve * n_arcs + arc: the signed distance of that curve to that circle.
         arc = idx % n_arcs
-        p = batch_points(curves, t, idx // n_arcs)
+        p = batch.points(t, idx // n_arcs)
         return np.hypot(p[:, 0] - cen[arc, 0], p[:, 1] - cen[arc, 1]) - rad[arc]
 
     found_t: list[Array] = []
@@ -598,7 +599,7 @@ def curve_arc_params(
     c_all = np.concatenate(found_c)
     if len(t_all) == 0:
         return out
-    p_all = batch_points(curves, t_all, c_all)
+    p_all = batch.points(t_all, c_all)
     for t, i, k, p in zip(t_all.tolist(), i_all.tolist(), c_all.tolist(), p_all.tolist()):
         arc = arcs[i]
         phi = math.atan2(p[1] - arc.center[1], p[0] - arc.center[0])

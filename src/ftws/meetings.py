@@ -175,29 +175,53 @@ def curve_curve_params(a: ParamCurve, b: ParamCurve, scale: float) -> list[tuple
     return curve_meetings([a, b], [(0, 1)], scale)[0]
 
 
-def _pair_seeds(a: ParamCurve, b: ParamCurve, scale: float) -> tuple[Array, Array]:
-    """Starts ``(s, t)`` of the meeting refinement of ``a`` and ``b``: near local minima."""
+def _polyline_data(curve: ParamCurve, scale: float) -> tuple[Array, ...]:
+    """A curve's coarse polyline for the pair seeds and what every pair needs of it.
+
+    ``(ts, pts, lo, hi, step, s0, s1, seg_lo, seg_hi)``: samples, points, the
+    box, the longest chord, the chords' ends and their boxes.
+    """
+    ts, pts = _coarse(curve, CURVE_COARSE_ERROR * scale)
+    step = float(np.hypot(*np.diff(pts, axis=0).T).max()) if len(pts) > 1 else 0.0
+    s0, s1 = pts[:-1], pts[1:]
+    return (
+        ts,
+        pts,
+        pts.min(0),
+        pts.max(0),
+        np.array(step),
+        s0,
+        s1,
+        np.minimum(s0, s1),
+        np.maximum(s0, s1),
+    )
+
+
+def _pair_seeds(da: tuple[Array, ...], db: tuple[Array, ...], scale: float) -> tuple[Array, Array]:
+    """Starts ``(s, t)`` of the meeting refinement of two curves: near local minima.
+
+    ``da``, ``db`` are the curves' :func:`_polyline_data`.
+    """
     none = np.zeros(0)
     coarse = CURVE_COARSE_ERROR * scale
-    ta, pa = _coarse(a, coarse)
-    tb, pb = _coarse(b, coarse)
+    ta, pa, lo_a, hi_a, step, _, _, _, _ = da
+    tb, pb, lo_b, hi_b, _, s0, s1, seg_lo, seg_hi = db
     # Cheap rejection: bounding boxes apart.
-    if (pa.min(0) > pb.max(0) + 2 * coarse).any() or (pb.min(0) > pa.max(0) + 2 * coarse).any():
+    if (lo_a > hi_b + 2 * coarse).any() or (lo_b > hi_a + 2 * coarse).any():
         return none, none
-    step = float(np.hypot(*np.diff(pa, axis=0).T).max()) if len(pa) > 1 else 0.0
-    reach = 2 * coarse + 0.5 * step
+    reach = 2 * coarse + 0.5 * float(step)
     # Only points of a within `reach` of b's box can be near b, and only segments
     # of b within `reach` of a's box can be nearer than `reach` to a point of a:
     # the others keep an infinite distance (a near point's far neighbours stay
     # farther than it, so the seeds are the same).
-    lo_b, hi_b = pb.min(0) - reach, pb.max(0) + reach
-    points = np.flatnonzero(np.all((pa >= lo_b) & (pa <= hi_b), axis=1))
-    s0, s1 = pb[:-1], pb[1:]
-    lo_a, hi_a = pa.min(0) - reach, pa.max(0) + reach
-    segs = np.all((np.maximum(s0, s1) >= lo_a) & (np.minimum(s0, s1) <= hi_a), axis=1)
+    points = np.flatnonzero(np.all((pa >= lo_b - reach) & (pa <= hi_b + reach), axis=1))
+    if len(points) == 0:
+        return none, none
+    segs = np.all((seg_hi >= lo_a - reach) & (seg_lo <= hi_a + reach), axis=1)
+    if not segs.any():
+        return none, none
     dist = np.full(len(pa), np.inf)
-    if len(points) and segs.any():
-        dist[points] = _nearest_on_segments(pa[points], s0[segs], s1[segs])
+    dist[points] = _nearest_on_segments(pa[points], s0[segs], s1[segs])
     near = dist < reach
     left = np.concatenate([[np.inf], dist[:-1]])
     right = np.concatenate([dist[1:], [np.inf]])
@@ -226,11 +250,15 @@ def curve_meetings(
     """
     out: list[list[tuple[float, float]]] = [[] for _ in pairs]
     found: list[tuple[Array, Array]] = []
+    data: dict[int, tuple[Array, ...]] = {}
     for i, j in pairs:
         if i == j:
             found.append(_self_seeds(curves[i], scale))
-        else:
-            found.append(_pair_seeds(curves[i], curves[j], scale))
+            continue
+        for k in (i, j):
+            if k not in data:
+                data[k] = _polyline_data(curves[k], scale)
+        found.append(_pair_seeds(data[i], data[j], scale))
     sizes = np.array([len(s0) for s0, _ in found], dtype=np.intp)
     if sizes.sum() == 0:
         return out

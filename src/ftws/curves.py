@@ -46,8 +46,10 @@ __all__ = [
     "Piece",
     "batch_key",
     "param_points_and_tangents",
+    "pieces_green",
     "prefetch_coarse",
     "restrict_curve",
+    "sample_many",
 ]
 
 Array = npt.NDArray[np.float64]
@@ -262,15 +264,7 @@ class ParamCurve:
         ``GREEN_CHORD_ERROR * scale * length`` of the exact value.
         """
         ts, p = self.sampled_points(ta, tb, GREEN_CHORD_ERROR * self.scale)
-        pm = self.point(0.5 * (ts[:-1] + ts[1:]))
-        p0, p1 = p[:-1], p[1:]
-        chords = 0.5 * (p0[:, 0] * p1[:, 1] - p0[:, 1] * p1[:, 0])
-        d1, dm = p1 - p0, pm - p0
-        # The parabolic segment between a chord and the curve is 4/3 of the triangle
-        # (p0, pm, p1); it adds to the area where the curve bulges to the right of the
-        # chord (outwards along a counter-clockwise loop): (2/3) * cross(dm, d1).
-        bulge = (2.0 / 3.0) * (dm[:, 0] * d1[:, 1] - dm[:, 1] * d1[:, 0])
-        return float(np.sum(chords) + np.sum(bulge))
+        return _green_sum(p, self.point(0.5 * (ts[:-1] + ts[1:])))
 
     def coarse(self, max_error: float) -> tuple[Array, Array]:
         """Samples of the whole curve and their points, within ``max_error`` (cached)."""
@@ -421,26 +415,24 @@ def _coarse_key(curve: ParamCurve, max_error: float) -> str:
     return f"coarse:{max_error!r}:{curve.t0!r}:{curve.t1!r}"
 
 
-def prefetch_coarse(curves: Sequence[ParamCurve], max_error: float) -> None:
-    """Compute :meth:`ParamCurve.coarse` of many curves at once (one call per family and round).
+def sample_many(
+    curves: Sequence[ParamCurve], ta: Sequence[float], tb: Sequence[float], max_error: float
+) -> tuple[list[tuple[Array, Array]], tuple[Array, Array, IntArray]]:
+    """:meth:`ParamCurve.sampled_points` of many stretches ``[ta[k], tb[k]]`` of ``curves[k]``.
 
-    The same samples as each curve's own :meth:`~ParamCurve.sampled_points`
-    (the refinement is per chord, so the curves refine side by side in one
-    array), kept in each curve's cache with every point evaluated, so that a
-    later coarser sampling of the curve evaluates nothing. Curves whose
-    sampling is cached already are skipped.
+    The same samples as each stretch's own sampling (the refinement is per
+    chord, so the stretches refine side by side in one array), with one
+    evaluation per family and round. Returns the ``(ts, pts)`` of each
+    stretch and every point evaluated, ``(t, points, stretch)``.
     """
-    todo_curves = [c for c in curves if _coarse_key(c, max_error) not in c._cache]
-    if not todo_curves:
-        return
-    n = len(todo_curves)
-    batch = CurveBatch(todo_curves)
-    ts = np.concatenate([np.linspace(c.t0, c.t1, CURVE_START_SAMPLES) for c in todo_curves])
+    n = len(curves)
+    batch = CurveBatch(curves)
+    ts = np.concatenate([np.linspace(a, b, CURVE_START_SAMPLES) for a, b in zip(ta, tb)])
     owner = np.repeat(np.arange(n, dtype=np.intp), CURVE_START_SAMPLES)
     pts = batch.points(ts, owner)
     seen_t, seen_p, seen_o = [ts], [pts], [owner]
     count = np.full(n, CURVE_START_SAMPLES)
-    # Chords still to test: their start indices into ts (never across two curves).
+    # Chords still to test: their start indices into ts (never across two stretches).
     todo = np.flatnonzero(owner[:-1] == owner[1:])
     for _ in range(CURVE_REFINE_ROUNDS):
         if len(todo) == 0:
@@ -461,7 +453,7 @@ def prefetch_coarse(curves: Sequence[ParamCurve], max_error: float) -> None:
         # A chord much shorter than its mid-point offset is a cusp-like end: refine it too.
         dev = np.maximum(dev, np.where(length > 0, 0.0, np.hypot(rel[:, 0], rel[:, 1])))
         bad = (dev > max_error) & ((ts[todo + 1] - ts[todo]) > MIN_PARAM_GAP)
-        bad &= count[own] <= CURVE_MAX_SAMPLES  # a curve past the most samples stops
+        bad &= count[own] <= CURVE_MAX_SAMPLES  # a stretch past the most samples stops
         # Insert the bad chords' mid-points after their starts; the two halves
         # of each are the chords to test next.
         at = todo[bad] + 1
@@ -472,16 +464,32 @@ def prefetch_coarse(curves: Sequence[ParamCurve], max_error: float) -> None:
         new = at + np.arange(len(at))  # positions of the inserted points
         todo = np.concatenate([new - 1, new])
         todo.sort()
-    all_t = np.concatenate(seen_t)
-    all_p = np.concatenate(seen_p)
-    all_o = np.concatenate(seen_o)
+    cuts = np.searchsorted(owner, np.arange(n + 1))
+    out = [(ts[cuts[k] : cuts[k + 1]], pts[cuts[k] : cuts[k + 1]]) for k in range(n)]
+    seen = (np.concatenate(seen_t), np.concatenate(seen_p), np.concatenate(seen_o))
+    return out, seen
+
+
+def prefetch_coarse(curves: Sequence[ParamCurve], max_error: float) -> None:
+    """Compute :meth:`ParamCurve.coarse` of many curves at once (one call per family and round).
+
+    The same samples as each curve's own :meth:`~ParamCurve.sampled_points`
+    (:func:`sample_many`), kept in each curve's cache with every point
+    evaluated, so that a later coarser sampling of the curve evaluates
+    nothing. Curves whose sampling is cached already are skipped.
+    """
+    todo_curves = [c for c in curves if _coarse_key(c, max_error) not in c._cache]
+    if not todo_curves:
+        return
+    n = len(todo_curves)
+    ta = [c.t0 for c in todo_curves]
+    tb = [c.t1 for c in todo_curves]
+    samples, (all_t, all_p, all_o) = sample_many(todo_curves, ta, tb, max_error)
     order = np.lexsort((all_t, all_o))
     all_t, all_p, all_o = all_t[order], all_p[order], all_o[order]
     bounds = np.searchsorted(all_o, np.arange(n + 1))
-    cuts = np.searchsorted(owner, np.arange(n + 1))
-    for k, c in enumerate(todo_curves):
-        lo, hi = cuts[k], cuts[k + 1]
-        c._cache[_coarse_key(c, max_error)] = np.concatenate([ts[lo:hi, None], pts[lo:hi]], axis=1)
+    for k, (c, (ts, pts)) in enumerate(zip(todo_curves, samples)):
+        c._cache[_coarse_key(c, max_error)] = np.concatenate([ts[:, None], pts], axis=1)
         a, b = bounds[k], bounds[k + 1]
         memo = np.concatenate([all_t[a:b, None], all_p[a:b]], axis=1)
         old = c._cache.get("points")
@@ -489,6 +497,59 @@ def prefetch_coarse(curves: Sequence[ParamCurve], max_error: float) -> None:
             memo = np.concatenate([old, memo])
             memo = memo[np.argsort(memo[:, 0], kind="stable")]
         c._cache["points"] = memo
+
+
+def pieces_green(pieces: Sequence[Piece]) -> list[float]:
+    """:meth:`Piece.green` of many pieces, the pieces that are not arcs sampled together.
+
+    Examples
+    --------
+    >>> disc = Arc.from_circle((0.0, 0.0), 1.0, 0.0, 2 * math.pi)
+    >>> [round(g / math.pi, 12) for g in pieces_green([Piece(disc, 0.0, math.pi)] * 2)]
+    [0.5, 0.5]
+    """
+    out = [0.0] * len(pieces)
+    params = [k for k, p in enumerate(pieces) if isinstance(p.curve, ParamCurve)]
+    for k, p in enumerate(pieces):
+        if not isinstance(p.curve, ParamCurve):
+            out[k] = p.green()
+    if not params:
+        return out
+    curves = [_param(pieces[k].curve) for k in params]
+    # One tolerance per batch: pieces of curves with another scale go alone.
+    by_scale: dict[float, list[int]] = {}
+    for j, c in enumerate(curves):
+        by_scale.setdefault(c.scale, []).append(j)
+    for scale, members in by_scale.items():
+        group = [curves[j] for j in members]
+        ta = [pieces[params[j]].ta for j in members]
+        tb = [pieces[params[j]].tb for j in members]
+        samples, _ = sample_many(group, ta, tb, GREEN_CHORD_ERROR * scale)
+        mids = [0.5 * (ts[:-1] + ts[1:]) for ts, _ in samples]
+        sizes = np.array([len(m) for m in mids], dtype=np.intp)
+        which = np.repeat(np.arange(len(group), dtype=np.intp), sizes)
+        pm_all = CurveBatch(group).points(np.concatenate(mids), which)
+        bounds = np.concatenate([[0], np.cumsum(sizes)])
+        for j, (_, pts) in enumerate(samples):
+            out[params[members[j]]] = _green_sum(pts, pm_all[bounds[j] : bounds[j + 1]])
+    return out
+
+
+def _param(curve: Curve) -> ParamCurve:
+    assert isinstance(curve, ParamCurve)
+    return curve
+
+
+def _green_sum(p: Array, pm: Array) -> float:
+    """Green's sum over the chords of ``p`` with the parabolic correction through ``pm``."""
+    p0, p1 = p[:-1], p[1:]
+    chords = 0.5 * (p0[:, 0] * p1[:, 1] - p0[:, 1] * p1[:, 0])
+    d1, dm = p1 - p0, pm - p0
+    # The parabolic segment between a chord and the curve is 4/3 of the triangle
+    # (p0, pm, p1); it adds to the area where the curve bulges to the right of the
+    # chord (outwards along a counter-clockwise loop): (2/3) * cross(dm, d1).
+    bulge = (2.0 / 3.0) * (dm[:, 0] * d1[:, 1] - dm[:, 1] * d1[:, 0])
+    return float(np.sum(chords) + np.sum(bulge))
 
 
 class CurveBatch:

@@ -34,7 +34,7 @@ import shapely
 
 from .angles import interval_offset
 from .arrangement import Arc, Curve, ParamCurve, Piece, restrict_curve, split_into_pieces
-from .curves import param_points_and_tangents
+from .curves import param_points_and_tangents, pieces_green
 from .tolerances import (
     AREA_ROUNDING,
     BISECT_STEPS,
@@ -535,7 +535,8 @@ def boundary_is_closed(boundary: Sequence[BoundaryPiece], tol: float) -> bool:
 
 
 def _green_area(boundary: Sequence[BoundaryPiece], scale: float) -> float:
-    area = float(sum(bp.orientation * bp.piece.green() for bp in boundary))
+    greens = pieces_green([bp.piece for bp in boundary])
+    area = float(sum(bp.orientation * g for bp, g in zip(boundary, greens)))
     return max(area, 0.0) if area > -AREA_ROUNDING * scale * scale else area
 
 

@@ -36,20 +36,16 @@ from .tolerances import (
 
 __all__ = [
     "Arc",
+    "chord_green",
+    "coarse_key",
     "ConfigFunction",
     "Curve",
-    "CurveBatch",
     "FamilyFunction",
     "FamilyMember",
     "ForwardMap",
     "ParamCurve",
     "Piece",
-    "batch_key",
-    "param_points_and_tangents",
-    "pieces_green",
-    "prefetch_coarse",
     "restrict_curve",
-    "sample_many",
 ]
 
 Array = npt.NDArray[np.float64]
@@ -264,11 +260,11 @@ class ParamCurve:
         ``GREEN_CHORD_ERROR * scale * length`` of the exact value.
         """
         ts, p = self.sampled_points(ta, tb, GREEN_CHORD_ERROR * self.scale)
-        return _green_sum(p, self.point(0.5 * (ts[:-1] + ts[1:])))
+        return chord_green(p, self.point(0.5 * (ts[:-1] + ts[1:])))
 
     def coarse(self, max_error: float) -> tuple[Array, Array]:
         """Samples of the whole curve and their points, within ``max_error`` (cached)."""
-        key = _coarse_key(self, max_error)
+        key = coarse_key(self, max_error)
         if key not in self._cache:
             ts, pts = self.sampled_points(self.t0, self.t1, max_error, remember=True)
             self._cache[key] = np.concatenate([ts[:, None], pts], axis=1)
@@ -385,162 +381,12 @@ class Piece:
         return self.curve.joints(np.linspace(self.ta, self.tb, n))
 
 
-def batch_key(curve: ParamCurve) -> tuple[int, int]:
-    """Curves with one key are evaluated in one call: one ``func`` (or family) and ``forward``."""
-    func = curve.func
-    base = func.family if isinstance(func, FamilyMember) else func
-    return (id(base), id(curve.forward))
-
-
-def batch_points(curves: Sequence[ParamCurve], t: Array, which: IntArray) -> Array:
-    """Points of ``curves[which[k]]`` at ``t[k]``, shape (M, 2), in one call.
-
-    The curves share one :func:`batch_key` (one ``func``, or members of one
-    family, and one ``forward``).
-    """
-    first = curves[0]
-    func = first.func
-    if isinstance(func, FamilyMember):
-        members = np.array([_member(c) for c in curves], dtype=np.intp)
-        return first.forward(func.family(t, members[which]))
-    return first.forward(func(t))
-
-
-def _member(curve: ParamCurve) -> int:
-    func = curve.func
-    return func.member if isinstance(func, FamilyMember) else 0
-
-
-def _coarse_key(curve: ParamCurve, max_error: float) -> str:
+def coarse_key(curve: ParamCurve, max_error: float) -> str:
+    """The cache key of :meth:`ParamCurve.coarse` at ``max_error``."""
     return f"coarse:{max_error!r}:{curve.t0!r}:{curve.t1!r}"
 
 
-def sample_many(
-    curves: Sequence[ParamCurve], ta: Sequence[float], tb: Sequence[float], max_error: float
-) -> tuple[list[tuple[Array, Array]], tuple[Array, Array, IntArray]]:
-    """:meth:`ParamCurve.sampled_points` of many stretches ``[ta[k], tb[k]]`` of ``curves[k]``.
-
-    The same samples as each stretch's own sampling (the refinement is per
-    chord, so the stretches refine side by side in one array), with one
-    evaluation per family and round. Returns the ``(ts, pts)`` of each
-    stretch and every point evaluated, ``(t, points, stretch)``.
-    """
-    n = len(curves)
-    batch = CurveBatch(curves)
-    ts = np.concatenate([np.linspace(a, b, CURVE_START_SAMPLES) for a, b in zip(ta, tb)])
-    owner = np.repeat(np.arange(n, dtype=np.intp), CURVE_START_SAMPLES)
-    pts = batch.points(ts, owner)
-    seen_t, seen_p, seen_o = [ts], [pts], [owner]
-    count = np.full(n, CURVE_START_SAMPLES)
-    # Chords still to test: their start indices into ts (never across two stretches).
-    todo = np.flatnonzero(owner[:-1] == owner[1:])
-    for _ in range(CURVE_REFINE_ROUNDS):
-        if len(todo) == 0:
-            break
-        mid = 0.5 * (ts[todo] + ts[todo + 1])
-        own = owner[todo]
-        pm = batch.points(mid, own)
-        seen_t.append(mid)
-        seen_p.append(pm)
-        seen_o.append(own)
-        p0, p1 = pts[todo], pts[todo + 1]
-        chord = p1 - p0
-        length = np.hypot(chord[:, 0], chord[:, 1])
-        rel = pm - p0
-        dev = np.abs(chord[:, 0] * rel[:, 1] - chord[:, 1] * rel[:, 0]) / np.where(
-            length > 0, length, 1.0
-        )
-        # A chord much shorter than its mid-point offset is a cusp-like end: refine it too.
-        dev = np.maximum(dev, np.where(length > 0, 0.0, np.hypot(rel[:, 0], rel[:, 1])))
-        bad = (dev > max_error) & ((ts[todo + 1] - ts[todo]) > MIN_PARAM_GAP)
-        bad &= count[own] <= CURVE_MAX_SAMPLES  # a stretch past the most samples stops
-        # Insert the bad chords' mid-points after their starts; the two halves
-        # of each are the chords to test next.
-        at = todo[bad] + 1
-        ts = np.insert(ts, at, mid[bad])
-        pts = np.insert(pts, at, pm[bad], axis=0)
-        owner = np.insert(owner, at, own[bad])
-        count += np.bincount(own[bad], minlength=n)
-        new = at + np.arange(len(at))  # positions of the inserted points
-        todo = np.concatenate([new - 1, new])
-        todo.sort()
-    cuts = np.searchsorted(owner, np.arange(n + 1))
-    out = [(ts[cuts[k] : cuts[k + 1]], pts[cuts[k] : cuts[k + 1]]) for k in range(n)]
-    seen = (np.concatenate(seen_t), np.concatenate(seen_p), np.concatenate(seen_o))
-    return out, seen
-
-
-def prefetch_coarse(curves: Sequence[ParamCurve], max_error: float) -> None:
-    """Compute :meth:`ParamCurve.coarse` of many curves at once (one call per family and round).
-
-    The same samples as each curve's own :meth:`~ParamCurve.sampled_points`
-    (:func:`sample_many`), kept in each curve's cache with every point
-    evaluated, so that a later coarser sampling of the curve evaluates
-    nothing. Curves whose sampling is cached already are skipped.
-    """
-    todo_curves = [c for c in curves if _coarse_key(c, max_error) not in c._cache]
-    if not todo_curves:
-        return
-    n = len(todo_curves)
-    ta = [c.t0 for c in todo_curves]
-    tb = [c.t1 for c in todo_curves]
-    samples, (all_t, all_p, all_o) = sample_many(todo_curves, ta, tb, max_error)
-    order = np.lexsort((all_t, all_o))
-    all_t, all_p, all_o = all_t[order], all_p[order], all_o[order]
-    bounds = np.searchsorted(all_o, np.arange(n + 1))
-    for k, (c, (ts, pts)) in enumerate(zip(todo_curves, samples)):
-        c._cache[_coarse_key(c, max_error)] = np.concatenate([ts[:, None], pts], axis=1)
-        a, b = bounds[k], bounds[k + 1]
-        memo = np.concatenate([all_t[a:b, None], all_p[a:b]], axis=1)
-        old = c._cache.get("points")
-        if old is not None:
-            memo = np.concatenate([old, memo])
-            memo = memo[np.argsort(memo[:, 0], kind="stable")]
-        c._cache["points"] = memo
-
-
-def pieces_green(pieces: Sequence[Piece]) -> list[float]:
-    """:meth:`Piece.green` of many pieces, the pieces that are not arcs sampled together.
-
-    Examples
-    --------
-    >>> disc = Arc.from_circle((0.0, 0.0), 1.0, 0.0, 2 * math.pi)
-    >>> [round(g / math.pi, 12) for g in pieces_green([Piece(disc, 0.0, math.pi)] * 2)]
-    [0.5, 0.5]
-    """
-    out = [0.0] * len(pieces)
-    params = [k for k, p in enumerate(pieces) if isinstance(p.curve, ParamCurve)]
-    for k, p in enumerate(pieces):
-        if not isinstance(p.curve, ParamCurve):
-            out[k] = p.green()
-    if not params:
-        return out
-    curves = [_param(pieces[k].curve) for k in params]
-    # One tolerance per batch: pieces of curves with another scale go alone.
-    by_scale: dict[float, list[int]] = {}
-    for j, c in enumerate(curves):
-        by_scale.setdefault(c.scale, []).append(j)
-    for scale, members in by_scale.items():
-        group = [curves[j] for j in members]
-        ta = [pieces[params[j]].ta for j in members]
-        tb = [pieces[params[j]].tb for j in members]
-        samples, _ = sample_many(group, ta, tb, GREEN_CHORD_ERROR * scale)
-        mids = [0.5 * (ts[:-1] + ts[1:]) for ts, _ in samples]
-        sizes = np.array([len(m) for m in mids], dtype=np.intp)
-        which = np.repeat(np.arange(len(group), dtype=np.intp), sizes)
-        pm_all = CurveBatch(group).points(np.concatenate(mids), which)
-        bounds = np.concatenate([[0], np.cumsum(sizes)])
-        for j, (_, pts) in enumerate(samples):
-            out[params[members[j]]] = _green_sum(pts, pm_all[bounds[j] : bounds[j + 1]])
-    return out
-
-
-def _param(curve: Curve) -> ParamCurve:
-    assert isinstance(curve, ParamCurve)
-    return curve
-
-
-def _green_sum(p: Array, pm: Array) -> float:
+def chord_green(p: Array, pm: Array) -> float:
     """Green's sum over the chords of ``p`` with the parabolic correction through ``pm``."""
     p0, p1 = p[:-1], p[1:]
     chords = 0.5 * (p0[:, 0] * p1[:, 1] - p0[:, 1] * p1[:, 0])
@@ -550,111 +396,6 @@ def _green_sum(p: Array, pm: Array) -> float:
     # chord (outwards along a counter-clockwise loop): (2/3) * cross(dm, d1).
     bulge = (2.0 / 3.0) * (dm[:, 0] * d1[:, 1] - dm[:, 1] * d1[:, 0])
     return float(np.sum(chords) + np.sum(bulge))
-
-
-class CurveBatch:
-    """Many ParamCurves evaluated together: one call per :func:`batch_key` for any entries.
-
-    ``points(t, rows)`` gives the points of ``curves[rows[k]]`` at ``t[k]``;
-    ``points_and_tangents`` adds the tangents of :meth:`ParamCurve.tangent`
-    (the same float operations, so the same values). The grouping is worked
-    out once, so that an iterative search over many curves (the meeting
-    refinement of a whole region) pays a few numpy calls per family and step.
-
-    Examples
-    --------
-    >>> line = ParamCurve(lambda t: np.stack([t, 2 * t], -1), lambda q: q, 1.0, 0.0, 1.0, "")
-    >>> batch = CurveBatch([line, restrict_curve(line, 0.5, 1.0)])
-    >>> batch.points(np.array([0.25, 0.75]), np.array([0, 1])).tolist()
-    [[0.25, 0.5], [0.75, 1.5]]
-    """
-
-    def __init__(self, curves: Sequence[ParamCurve]) -> None:
-        self.t0 = np.array([c.t0 for c in curves], dtype=float)
-        self.t1 = np.array([c.t1 for c in curves], dtype=float)
-        self.h = TANGENT_STEP * np.maximum(1.0, self.t1 - self.t0)
-        groups: dict[tuple[int, int], list[int]] = {}
-        for k, c in enumerate(curves):
-            groups.setdefault(batch_key(c), []).append(k)
-        self._group = np.zeros(len(curves), dtype=np.intp)
-        self._heads: list[ParamCurve] = []
-        for g, idx in enumerate(groups.values()):
-            self._group[idx] = g
-            self._heads.append(curves[idx[0]])
-        self._members = np.array([_member(c) for c in curves], dtype=np.intp)
-
-    def _eval(self, g: int, t: Array, rows: IntArray) -> Array:
-        head = self._heads[g]
-        func = head.func
-        if isinstance(func, FamilyMember):
-            return head.forward(func.family(t, self._members[rows]))
-        return head.forward(func(t))
-
-    def points(self, t: Array, rows: IntArray) -> Array:
-        """Points of ``curves[rows[k]]`` at ``t[k]``, shape (M, 2)."""
-        if len(self._heads) == 1:
-            return self._eval(0, t, rows)
-        out = np.empty((len(t), 2))
-        group = self._group[rows]
-        for g in range(len(self._heads)):
-            at = np.flatnonzero(group == g)
-            if len(at):
-                out[at] = self._eval(g, t[at], rows[at])
-        return out
-
-    def points_and_tangents(self, t: Array, rows: IntArray) -> tuple[Array, Array]:
-        """:meth:`points` and the tangents (central differences, as :meth:`ParamCurve.tangent`)."""
-        h, t0, t1 = self.h[rows], self.t0[rows], self.t1[rows]
-        ta = np.clip(t - h, t0, t1)
-        tb = np.clip(t + h, t0, t1)
-        n = len(t)
-        p = self.points(np.concatenate([t, ta, tb]), np.concatenate([rows, rows, rows]))
-        d = (tb - ta)[:, None]
-        return p[:n], (p[2 * n :] - p[n : 2 * n]) / np.where(d > 0, d, 1.0)
-
-
-def param_points_and_tangents(
-    curves: Sequence[ParamCurve], t: npt.ArrayLike, tangents: bool = True
-) -> tuple[Array, Array]:
-    """Points (and tangents, as :meth:`ParamCurve.tangent`) of many curves, one ``t`` each.
-
-    Curves of one :func:`batch_key` (the runs of one trace, restrictions of
-    one curve, the members of one family) are evaluated in one call. Returns
-    arrays of shape (N, 2); the tangents are zeros when ``tangents`` is False.
-
-    Examples
-    --------
-    >>> line = ParamCurve(lambda t: np.stack([t, 2 * t], -1), lambda q: q, 1.0, 0.0, 1.0, "")
-    >>> pts, tan = param_points_and_tangents([line, restrict_curve(line, 0.5, 1.0)], [0.25, 0.75])
-    >>> pts.tolist(), tan.round(12).tolist()
-    ([[0.25, 0.5], [0.75, 1.5]], [[1.0, 2.0], [1.0, 2.0]])
-    """
-    n = len(curves)
-    t = np.asarray(t, dtype=float)
-    pts = np.empty((n, 2))
-    tan = np.zeros((n, 2))
-    groups: dict[tuple[int, int], list[int]] = {}
-    for k, c in enumerate(curves):
-        groups.setdefault(batch_key(c), []).append(k)
-    for members in groups.values():
-        idx = np.array(members)
-        group = [curves[k] for k in members]
-        tk = t[idx]
-        m = len(idx)
-        if not tangents:
-            pts[idx] = batch_points(group, tk, np.arange(m))
-            continue
-        t0 = np.array([c.t0 for c in group])
-        t1 = np.array([c.t1 for c in group])
-        h = TANGENT_STEP * np.maximum(1.0, t1 - t0)
-        ta = np.clip(tk - h, t0, t1)
-        tb = np.clip(tk + h, t0, t1)
-        which = np.arange(m)
-        p = batch_points(group, np.concatenate([tk, ta, tb]), np.concatenate([which] * 3))
-        d = (tb - ta)[..., None]
-        pts[idx] = p[:m]
-        tan[idx] = (p[2 * m :] - p[m : 2 * m]) / np.where(d > 0, d, 1.0)
-    return pts, tan
 
 
 def restrict_curve(curve: Curve, ta: float, tb: float) -> Curve:

@@ -27,7 +27,8 @@ import numpy as np
 import numpy.typing as npt
 
 from .angles import angle_offset
-from .curves import Arc, Curve, CurveBatch, ParamCurve, prefetch_coarse
+from .batches import CurveBatch, prefetch_coarse
+from .curves import Arc, Curve, ParamCurve
 from .tolerances import (
     ANGLE_TOL,
     ARC_COARSE_ERROR,

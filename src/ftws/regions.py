@@ -34,7 +34,7 @@ import shapely
 
 from .angles import interval_offset
 from .arrangement import Arc, Curve, ParamCurve, Piece, restrict_curve, split_into_pieces
-from .curves import param_points_and_tangents, pieces_green
+from .batches import param_points_and_tangents, pieces_green
 from .tolerances import (
     AREA_ROUNDING,
     BISECT_STEPS,

@@ -28,6 +28,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .angles import interval_offset
+from .batches import CurveBatch
 from .curves import (
     Arc,
     ConfigFunction,
@@ -115,16 +116,28 @@ def without_arc_copies(curves: list[Curve], scale: float) -> list[Curve]:
         dmax = np.hypot(*far.T)
         return np.flatnonzero((rad >= dmin - near) & (rad <= dmax + near))
 
-    out: list[Curve] = []
-    for c in curves:
-        if isinstance(c, Arc):
-            out.append(c)
-            continue
-        ts = np.linspace(c.t0, c.t1, COPY_SAMPLES)
-        pts = c.point(ts)
+    params = [c for c in curves if isinstance(c, ParamCurve)]
+    if not params:
+        return curves
+    # Every curve's samples in one evaluation per family.
+    batch = CurveBatch(params)
+    ts_all = np.concatenate([np.linspace(c.t0, c.t1, COPY_SAMPLES) for c in params])
+    rows = np.repeat(np.arange(len(params), dtype=np.intp), COPY_SAMPLES)
+    pts_all = batch.points(ts_all, rows).reshape(len(params), COPY_SAMPLES, 2)
+    ts_all = ts_all.reshape(len(params), COPY_SAMPLES)
+    # Per curve: its stretches off the copies ([start, stop) in sample indices,
+    # None for a curve kept whole, [] for one that is all copy), and the inner
+    # ends to locate, each between a sample on an arc and one off it.
+    plans: list[list[tuple[int, int]] | None] = []
+    t_on: list[float] = []
+    t_off: list[float] = []
+    owner: list[int] = []
+    n = COPY_SAMPLES
+    for k in range(len(params)):
+        ts, pts = ts_all[k], pts_all[k]
         finite = np.all(np.isfinite(pts), axis=1)
         if not finite.any():
-            out.append(c)
+            plans.append(None)
             continue
         on = on_an_arc(pts, circles_near(pts[finite])) & finite
         # A stretch is copied where two neighbouring samples lie on an arc (one
@@ -133,38 +146,46 @@ def without_arc_copies(curves: list[Curve], scale: float) -> list[Curve]:
         run[0] = on[0] and on[1]
         run[-1] = on[-1] and on[-2]
         if not run.any():
-            out.append(c)
+            plans.append(None)
             continue
-        if run.all():
-            continue
-
-        # Stretches off the copies: [start, stop) in sample indices.
-        n = len(ts)
         off = np.concatenate([[False], ~run, [False]]).astype(np.int8)
         edges = np.diff(off)
         stretches = list(
             zip(np.flatnonzero(edges == 1).tolist(), np.flatnonzero(edges == -1).tolist())
         )
-        # Each inner end lies between a sample on an arc and one off it: locate
-        # all of them together (the first point off the arc, from the on side).
-        t_on: list[float] = []
-        t_off: list[float] = []
+        plans.append(stretches)
         for start, stop in stretches:
             if start > 0:
-                t_on.append(ts[start - 1])
-                t_off.append(ts[start])
+                t_on.append(float(ts[start - 1]))
+                t_off.append(float(ts[start]))
+                owner.append(k)
             if stop < n:
-                t_on.append(ts[stop])
-                t_off.append(ts[stop - 1])
+                t_on.append(float(ts[stop]))
+                t_off.append(float(ts[stop - 1]))
+                owner.append(k)
+    # All inner ends of all curves together (the first point off the arc, from the on side).
+    curve_of = np.array(owner, dtype=np.intp)
 
-        def on_copy(t: Array, _: IntArray, curve: ParamCurve = c) -> npt.NDArray[np.bool_]:
-            return on_an_arc(curve.point(t))
+    def on_copy(t: Array, bracket: IntArray) -> npt.NDArray[np.bool_]:
+        return on_an_arc(batch.points(t, curve_of[bracket]))
 
-        _, ends = section_search(on_copy, np.array(t_on), np.array(t_off), COPY_BISECT_STEPS)
-        e = iter(ends.tolist())
-        for start, stop in stretches:
-            lo = ts[start] if start == 0 else next(e)
-            hi = ts[stop - 1] if stop == n else next(e)
+    _, ends = section_search(on_copy, np.array(t_on), np.array(t_off), COPY_BISECT_STEPS)
+    found = iter(ends.tolist())
+    out: list[Curve] = []
+    k = 0
+    for c in curves:
+        if not isinstance(c, ParamCurve):
+            out.append(c)
+            continue
+        plan = plans[k]
+        ts = ts_all[k]
+        k += 1
+        if plan is None:
+            out.append(c)
+            continue
+        for start, stop in plan:
+            lo = ts[start] if start == 0 else next(found)
+            hi = ts[stop - 1] if stop == n else next(found)
             if hi > lo:
                 out.append(restrict_curve(c, float(lo), float(hi)))
     return out

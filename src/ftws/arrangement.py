@@ -97,24 +97,21 @@ def without_arc_copies(curves: list[Curve], scale: float) -> list[Curve]:
     near = COPY_TOL * scale
     slack = near / np.maximum(rad, near)
 
-    def on_an_arc(pts: Array, which: IntArray | slice = slice(None)) -> npt.NDArray[np.bool_]:
-        c, r, p0, sp, sl = cen[which], rad[which], phi0[which], span[which], slack[which]
-        rel = pts[:, None, :] - c[None]
+    def on_an_arc(pts: Array) -> npt.NDArray[np.bool_]:
+        # On a circle first (one distance per point and arc), then on its arc:
+        # the angle only for the few pairs on a circle.
+        rel = pts[:, None, :] - cen[None]
         with np.errstate(invalid="ignore"):
-            on_circle = np.abs(np.hypot(rel[..., 0], rel[..., 1]) - r[None]) <= near
-        ang = np.arctan2(rel[..., 1], rel[..., 0])
-        on_arc = interval_offset(ang + sl[None], p0[None]) <= sp[None] + 2 * sl[None]
-        return np.any(on_circle & on_arc, axis=1)
-
-    def circles_near(pts: Array) -> IntArray:
-        # The arcs whose circles pass within `near` of the box of pts: the only
-        # ones any of these points can lie on.
-        lo, hi = pts.min(axis=0), pts.max(axis=0)
-        nearest = np.clip(cen, lo, hi)
-        dmin = np.hypot(*(cen - nearest).T)
-        far = np.maximum(np.abs(cen - lo), np.abs(cen - hi))
-        dmax = np.hypot(*far.T)
-        return np.flatnonzero((rad >= dmin - near) & (rad <= dmax + near))
+            on_circle = np.abs(np.hypot(rel[..., 0], rel[..., 1]) - rad[None]) <= near
+        pi, ai = np.nonzero(on_circle)
+        out = np.zeros(len(pts), dtype=bool)
+        if len(pi):
+            d = rel[pi, ai]
+            ang = np.arctan2(d[:, 1], d[:, 0])
+            sl = slack[ai]
+            on_arc = interval_offset(ang + sl, phi0[ai]) <= span[ai] + 2 * sl
+            out[pi[on_arc]] = True
+        return out
 
     params = [c for c in curves if isinstance(c, ParamCurve)]
     if not params:
@@ -123,7 +120,9 @@ def without_arc_copies(curves: list[Curve], scale: float) -> list[Curve]:
     batch = CurveBatch(params)
     ts_all = np.concatenate([np.linspace(c.t0, c.t1, COPY_SAMPLES) for c in params])
     rows = np.repeat(np.arange(len(params), dtype=np.intp), COPY_SAMPLES)
-    pts_all = batch.points(ts_all, rows).reshape(len(params), COPY_SAMPLES, 2)
+    pts_flat = batch.points(ts_all, rows)
+    on_all = on_an_arc(pts_flat).reshape(len(params), COPY_SAMPLES)
+    pts_all = pts_flat.reshape(len(params), COPY_SAMPLES, 2)
     ts_all = ts_all.reshape(len(params), COPY_SAMPLES)
     # Per curve: its stretches off the copies ([start, stop) in sample indices,
     # None for a curve kept whole, [] for one that is all copy), and the inner
@@ -139,7 +138,7 @@ def without_arc_copies(curves: list[Curve], scale: float) -> list[Curve]:
         if not finite.any():
             plans.append(None)
             continue
-        on = on_an_arc(pts, circles_near(pts[finite])) & finite
+        on = on_all[k] & finite
         # A stretch is copied where two neighbouring samples lie on an arc (one
         # alone is a crossing or a touch, not a copy).
         run = on & (np.roll(on, 1) | np.roll(on, -1))

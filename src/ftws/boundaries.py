@@ -234,10 +234,20 @@ def candidates_wi(robot: Robot, locked: int) -> list[Curve]:
                 out.append(
                     _two_fixed(links, locked, value, j, vj, ranges, f"{tag}:q{locked}=a,q{j}=b")
                 )
+    # (c) with joint 1 on a limit: curves, one family for both limits.
+    b1_ends = ranges[0].ends()
+    null_q1 = (
+        null_q1_curves(links, locked, b1_ends, ranges, f"{tag}:nJ{locked}=0,q1=b")
+        if locked != 1 and b1_ends
+        else []
+    )
     for j in healthy:
-        for vj in ranges[j - 1].ends():
+        for e, vj in enumerate(ranges[j - 1].ends()):
             out += _face_critical(links, j, vj, ranges, tag)  # fold on a limit face
-            out += _null_with_limit(links, locked, j, vj, ranges, tag)  # (c)
+            if j == 1:
+                out += null_q1[e]
+            else:
+                out += _null_with_limit(links, locked, j, vj, ranges, tag)  # (c)
     j, k = healthy
     for vj in ranges[j - 1].ends():
         for vk in ranges[k - 1].ends():
@@ -280,8 +290,8 @@ def _null_with_limit(
                 if _in_range(q3, ranges[2])
             ]
         return []  # q3 pinned twice: not a curve
-    if j == 1:
-        return _null_curves_q1(links, i, vj, ranges, fam)
+    if j == 1:  # curves, not arcs: see null_q1_curves (candidates_wi calls it for both limits)
+        return [c for end in null_q1_curves(links, i, [vj], ranges, fam) for c in end]
     # i = 2, j = 3: l2 sin b + l1 sin(q2 + b) = 0;  i = 3, j = 2: l2 sin b + l3 sin(b + q3) = 0.
     denom = l1 if i == 2 else l3
     ratio = -l2 * math.sin(vj) / denom
@@ -297,13 +307,6 @@ def _null_with_limit(
         q[i - 1], q[j - 1] = qi, vj
         out.append(_arc(links, q, 1, ranges[0], fam))
     return out
-
-
-def _null_curves_q1(
-    links: Sequence[float], i: int, b1: float, ranges: Sequence[JointLimits], fam: str
-) -> list[Curve | None]:
-    """``q1 = b1`` with ``nJ_i = 0`` (i = 2 or 3): curves parametrised by ``q_i``."""
-    return list(null_q1_curves(links, i, b1, ranges, fam))
 
 
 # ---- traces of corners where both elbow branches sit on limits at one lock angle

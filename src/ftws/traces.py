@@ -174,35 +174,41 @@ def _face_circle(
 
 
 def null_q1_curves(
-    links: Sequence[float], i: int, b1: float, ranges: Sequence[JointLimits], fam: str
-) -> list[ParamCurve]:
-    """``q1 = b1`` with ``nJ_i = 0`` (i = 2 or 3): curves parametrised by ``q_i``.
+    links: Sequence[float],
+    i: int,
+    ends: Sequence[float],
+    ranges: Sequence[JointLimits],
+    fam: str,
+) -> list[list[ParamCurve]]:
+    """``q1 = b1`` with ``nJ_i = 0`` (i = 2 or 3) for each ``b1`` in ``ends``: curves in ``q_i``.
 
     ``nJ_i = 0`` pins the other of (q2, q3) to one of two branches (``+ 0`` and
-    ``+ pi``), the two members of the family; each is kept where the pinned
-    joint lies in its range.
+    ``+ pi``); each (end, branch) is a member of one family, kept where the
+    pinned joint lies in its range. Returns, per end, its curves (the branches
+    in order).
     """
     l1, l2, l3 = (float(v) for v in links)
     other = 5 - i  # the joint pinned by nJ_i = 0: q3 for i = 2, q2 for i = 3
-    branches = np.array([0.0, _PI])
+    b1_m = np.repeat(np.array(ends, dtype=float), 2)
+    branch_m = np.tile(np.array([0.0, _PI]), len(ends))
     olim = ranges[other - 1]
 
     def family(t: Array, member: IntArray) -> Array:
-        branch = branches[member]
+        branch = branch_m[member]
         if i == 2:  # (l2 + l1 cos q2) sin q3 + l1 sin q2 cos q3 = 0
             pinned = np.arctan2(-l1 * np.sin(t), l2 + l1 * np.cos(t)) + branch
         else:  # (l2 + l3 cos q3) sin q2 + l3 sin q3 cos q2 = 0
             pinned = np.arctan2(-l3 * np.sin(t), l2 + l3 * np.cos(t)) + branch
         ok = in_interval(pinned, olim.lower, olim.span)
         q = np.empty(np.shape(t) + (3,))
-        q[..., 0] = b1
+        q[..., 0] = b1_m[member]
         q[..., i - 1] = t
         q[..., other - 1] = np.where(ok, pinned, np.nan)
         return q
 
     lim = ranges[i - 1]
-    runs = family_runs(family, [fam, fam], links, lim.lower, lim.lower + lim.span)
-    return [c for member in runs for c in member]
+    runs = family_runs(family, [fam] * len(b1_m), links, lim.lower, lim.lower + lim.span)
+    return [runs[2 * k] + runs[2 * k + 1] for k in range(len(ends))]
 
 
 def family_runs(

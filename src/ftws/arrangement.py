@@ -97,20 +97,30 @@ def without_arc_copies(curves: list[Curve], scale: float) -> list[Curve]:
     near = COPY_TOL * scale
     slack = near / np.maximum(rad, near)
 
+    cen2 = np.einsum("ij,ij->i", cen, cen)
+    # |d**2 - r**2| <= (2 r + near) near on a circle; the matrix product's rounding
+    # (1e-16 of the squares) is far below the margin added to that.
+    ring = (2 * rad + near) * near + 4 * near * (rad + near) + 1e-12 * scale * scale
+
     def on_an_arc(pts: Array) -> npt.NDArray[np.bool_]:
-        # On a circle first (one distance per point and arc), then on its arc:
-        # the angle only for the few pairs on a circle.
-        rel = pts[:, None, :] - cen[None]
-        with np.errstate(invalid="ignore"):
-            on_circle = np.abs(np.hypot(rel[..., 0], rel[..., 1]) - rad[None]) <= near
-        pi, ai = np.nonzero(on_circle)
+        # Near a circle first, by squared distances from one matrix product (a
+        # superset of the pairs on a circle), then exactly on the circle and on
+        # its arc for those pairs only.
         out = np.zeros(len(pts), dtype=bool)
-        if len(pi):
-            d = rel[pi, ai]
-            ang = np.arctan2(d[:, 1], d[:, 0])
-            sl = slack[ai]
-            on_arc = interval_offset(ang + sl, phi0[ai]) <= span[ai] + 2 * sl
-            out[pi[on_arc]] = True
+        finite = np.flatnonzero(np.all(np.isfinite(pts), axis=1))
+        if len(finite) == 0:
+            return out
+        p = pts[finite]
+        d2 = np.einsum("ij,ij->i", p, p)[:, None] - 2.0 * (p @ cen.T) + cen2[None]
+        fi, ai = np.nonzero(np.abs(d2 - rad[None] ** 2) <= ring[None])
+        if len(fi) == 0:
+            return out
+        d = p[fi] - cen[ai]
+        on_circle = np.abs(np.hypot(d[:, 0], d[:, 1]) - rad[ai]) <= near
+        ang = np.arctan2(d[:, 1], d[:, 0])
+        sl = slack[ai]
+        on_arc = on_circle & (interval_offset(ang + sl, phi0[ai]) <= span[ai] + 2 * sl)
+        out[finite[fi[on_arc]]] = True
         return out
 
     params = [c for c in curves if isinstance(c, ParamCurve)]

@@ -123,8 +123,8 @@ def _distance_to_curves(
 ) -> Array:
     """Distance from each point to each curve, shape (N, C) (arcs exactly, others by polyline).
 
-    Distances to curves that are not arcs beyond ``within`` may come back as
-    infinity (the polyline's box is farther than that from the point).
+    Distances beyond ``within`` may come back as infinity (the circle of an
+    arc, or the box of another curve's polyline, is farther than that).
     """
     out = np.empty((len(points), len(curves)))
     arcs = [k for k, c in enumerate(curves) if isinstance(c, Arc)]
@@ -135,16 +135,21 @@ def _distance_to_curves(
         phi0 = np.array([a.phi0 for a in arc_list])
         span = np.array([a.span for a in arc_list])
         rel = points[:, None, :] - cen[None]
-        dist_c = np.hypot(rel[..., 0], rel[..., 1])
-        ang = np.arctan2(rel[..., 1], rel[..., 0])
-        on = interval_offset(ang, phi0[None]) <= span[None]
-        radial = np.abs(dist_c - rad[None])
-        ends = []
-        for t in (phi0, phi0 + span):
-            e = cen + rad[:, None] * np.stack([np.cos(t), np.sin(t)], axis=-1)
-            d = points[:, None, :] - e[None]
-            ends.append(np.hypot(d[..., 0], d[..., 1]))
-        out[:, arcs] = np.where(on, radial, np.minimum(ends[0], ends[1]))
+        radial = np.abs(np.hypot(rel[..., 0], rel[..., 1]) - rad[None])
+        # No point of an arc is nearer than its circle: only the pairs within reach
+        # of the circle are measured (the angle, the ends), the others stay far.
+        pi, ai = np.nonzero(radial <= within)
+        near = np.full(radial.shape, np.inf)
+        if len(pi):
+            d = rel[pi, ai]
+            on = interval_offset(np.arctan2(d[:, 1], d[:, 0]), phi0[ai]) <= span[ai]
+            ends = []
+            for t in (phi0[ai], phi0[ai] + span[ai]):
+                ex = points[pi, 0] - (cen[ai, 0] + rad[ai] * np.cos(t))
+                ey = points[pi, 1] - (cen[ai, 1] + rad[ai] * np.sin(t))
+                ends.append(np.hypot(ex, ey))
+            near[pi, ai] = np.where(on, radial[pi, ai], np.minimum(ends[0], ends[1]))
+        out[:, arcs] = near
     others = [k for k, c in enumerate(curves) if not isinstance(c, Arc)]
     if others:
         polys = [curves[k].coarse(SIDE_POLYLINE_ERROR * scale)[1] for k in others]

@@ -20,8 +20,9 @@ timed ``--runs`` times per commit after one warm-up call; each random robot
 The table ends with the largest relative difference between this commit's
 areas and each baseline's over every case (the mathematics must not move:
 rounding only; but a baseline before 96b2575, which fixed the sign of the
-parabolic correction in ``ParamCurve.green``, differs by up to ~1e-6
-relative on regions bounded by non-circular curves, and the table says so).
+parabolic correction in ``ParamCurve.green``, differs by up to ~6e-6
+relative (1e-8 absolute, on a small WF) on regions bounded by non-circular
+curves, and the table says so).
 
     python benchmarks/bench_compute.py [--baseline 1fb9e85[,42b5865]] [--runs 15] [--robots 20]
         [--physical-robots 60] [--grid 256] [--samples 721] [--optimize] [--optimize-physical]
@@ -493,7 +494,7 @@ def main() -> None:
             print(
                 f"  ({rev} predates {GREEN_FIX}, which fixed the sign of the parabolic correction "
                 "in ParamCurve.green: areas bounded by non-circular curves differ by up to "
-                "~1e-6 relative, as expected)"
+                "~6e-6 relative (1e-8 absolute, on a small WF), as expected)"
             )
 
 

@@ -189,3 +189,35 @@ def test_import_does_not_load_viser() -> None:
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
+
+
+def test_import_loads_no_heavy_modules() -> None:
+    # Issue 10: `import ftws` and a plain compute stay light. scipy.spatial and
+    # scipy.sparse (0.9 s together on the development machine), scipy.optimize,
+    # matplotlib and viser are imported only by the calls that need them.
+    heavy = ["scipy.spatial", "scipy.sparse", "scipy.optimize", "matplotlib", "viser"]
+    code = (
+        "import sys, ftws; ftws.compute((1, 2, 1), [(-11, 11), (-100, 100), (-150, 150)]); "
+        f"print([m for m in {heavy!r} if m in sys.modules])"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"
+
+
+@pytest.mark.parametrize(
+    "physical", [None, [(-170, 170)] * 3], ids=["no physical limits", "B = +-170"]
+)
+def test_split_orders_few_and_many_cuts_alike(physical, monkeypatch) -> None:
+    # Issue 10: split_into_pieces orders a few cuts in plain Python and many with
+    # arrays; both must give the same pieces, to the bit (same float operations).
+    from ftws import arrangement, boundaries
+
+    robot = Robot.from_degrees(PAPER["links"], PAPER["artificial"], physical)
+    for name in ("W0", "W1", "W2", "W3"):
+        curves = boundaries.candidates(robot, name)
+        monkeypatch.setattr(arrangement, "FEW_CUTS", 10**9)
+        few = arrangement.split_into_pieces(curves, robot.reach)
+        monkeypatch.setattr(arrangement, "FEW_CUTS", -1)
+        many = arrangement.split_into_pieces(curves, robot.reach)
+        assert len(few) > 0
+        assert [(id(p.curve), p.ta, p.tb) for p in few] == [(id(p.curve), p.ta, p.tb) for p in many]

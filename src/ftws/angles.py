@@ -10,7 +10,10 @@ import numpy.typing as npt
 
 from .tolerances import LIMITS_ROUNDING, TWO_PI
 
-__all__ = ["JointLimits", "wrap_angle", "interval_offset", "in_interval"]
+__all__ = ["JointLimits", "wrap_angle", "interval_offset", "angle_offset", "in_interval"]
+
+#: Up to this many angles, :func:`interval_offset` reduces them all in one call.
+_SMALL = 64
 
 
 def wrap_angle(q: npt.ArrayLike) -> npt.NDArray[np.float64]:
@@ -33,7 +36,32 @@ def interval_offset(q: npt.ArrayLike, lower: npt.ArrayLike) -> npt.NDArray[np.fl
     >>> float(interval_offset(-np.pi / 2, np.pi / 2)) == np.pi
     True
     """
-    return np.mod(np.asarray(q, dtype=float) - np.asarray(lower, dtype=float), TWO_PI)
+    u = np.subtract(q, lower, dtype=float)
+    if u.size <= _SMALL:
+        # A few entries: NaN costs nothing noticeable; infinities give NaN quietly.
+        with np.errstate(invalid="ignore"):
+            return np.mod(u, TWO_PI)
+    finite = np.isfinite(u)
+    if finite.all():
+        return np.mod(u, TWO_PI)
+    # np.mod is about ten times slower on NaN (often half of a breakpoint array):
+    # reduce the finite entries only; the others stay NaN, as np.mod leaves them.
+    out = np.full(u.shape, np.nan)
+    out[finite] = np.mod(u[finite], TWO_PI)
+    return out
+
+
+def angle_offset(q: float, lower: float) -> float:
+    """:func:`interval_offset` of one angle, in plain Python (no numpy call per value).
+
+    Python's ``%`` on floats is numpy's ``mod``: the two give the same float.
+
+    Examples
+    --------
+    >>> angle_offset(-np.pi / 2, np.pi / 2) == float(interval_offset(-np.pi / 2, np.pi / 2))
+    True
+    """
+    return (float(q) - float(lower)) % TWO_PI
 
 
 def in_interval(q: npt.ArrayLike, lower: float, span: float) -> npt.NDArray[np.bool_]:

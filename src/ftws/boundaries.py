@@ -27,27 +27,23 @@ How the curves are cut into pieces is generic geometry, in
 
 from __future__ import annotations
 
-import functools
 import itertools
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 
 import numpy as np
 import numpy.typing as npt
 
-from .angles import in_interval
+from .angles import angle_offset
 from .arrangement import Arc, Curve, ParamCurve, without_arc_copies
 from .kinematics import forward_kinematics
 from .names import JOINTS, PRE_FAILURE, locked_joint
 from .robot import JointLimits, Robot
 from .tolerances import (
     DEGENERATE_TOL,
-    MERGE_TOL,
-    RUN_SAMPLES,
-    TANGENT_TOL,
     TWO_PI,
-    VALID_BISECT_STEPS,
 )
+from .traces import corner_family, family_runs, null_q1_curves
 
 __all__ = [
     "Arc",
@@ -68,7 +64,8 @@ _SINGULAR = (0.0, _PI)
 
 
 def _in_range(value: float, lim: JointLimits) -> bool:
-    return bool(in_interval(value, lim.lower, lim.span))
+    # in_interval on one float, in plain Python (this runs for every candidate).
+    return lim.span >= TWO_PI or angle_offset(value, lim.lower) <= lim.span
 
 
 def _arc(
@@ -237,10 +234,20 @@ def candidates_wi(robot: Robot, locked: int) -> list[Curve]:
                 out.append(
                     _two_fixed(links, locked, value, j, vj, ranges, f"{tag}:q{locked}=a,q{j}=b")
                 )
+    # (c) with joint 1 on a limit: curves, one family for both limits.
+    b1_ends = ranges[0].ends()
+    null_q1 = (
+        null_q1_curves(links, locked, b1_ends, ranges, f"{tag}:nJ{locked}=0,q1=b")
+        if locked != 1 and b1_ends
+        else []
+    )
     for j in healthy:
-        for vj in ranges[j - 1].ends():
+        for e, vj in enumerate(ranges[j - 1].ends()):
             out += _face_critical(links, j, vj, ranges, tag)  # fold on a limit face
-            out += _null_with_limit(links, locked, j, vj, ranges, tag)  # (c)
+            if j == 1:
+                out += null_q1[e]
+            else:
+                out += _null_with_limit(links, locked, j, vj, ranges, tag)  # (c)
     j, k = healthy
     for vj in ranges[j - 1].ends():
         for vk in ranges[k - 1].ends():
@@ -283,8 +290,8 @@ def _null_with_limit(
                 if _in_range(q3, ranges[2])
             ]
         return []  # q3 pinned twice: not a curve
-    if j == 1:
-        return _null_curves_q1(links, i, vj, ranges, fam)
+    if j == 1:  # curves, not arcs: see null_q1_curves (candidates_wi calls it for both limits)
+        return [c for end in null_q1_curves(links, i, [vj], ranges, fam) for c in end]
     # i = 2, j = 3: l2 sin b + l1 sin(q2 + b) = 0;  i = 3, j = 2: l2 sin b + l3 sin(b + q3) = 0.
     denom = l1 if i == 2 else l3
     ratio = -l2 * math.sin(vj) / denom
@@ -302,32 +309,6 @@ def _null_with_limit(
     return out
 
 
-def _null_curves_q1(
-    links: Sequence[float], i: int, b1: float, ranges: Sequence[JointLimits], fam: str
-) -> list[Curve | None]:
-    """``q1 = b1`` with ``nJ_i = 0`` (i = 2 or 3): curves parametrised by ``q_i``."""
-    l1, l2, l3 = links
-    out: list[Curve | None] = []
-    lim = ranges[i - 1]
-    other = 5 - i  # the joint pinned by nJ_i = 0: q3 for i = 2, q2 for i = 3
-    for branch in (0.0, _PI):
-
-        def func(t: Array, branch: float = branch) -> Array:
-            if i == 2:  # (l2 + l1 cos q2) sin q3 + l1 sin q2 cos q3 = 0
-                pinned = np.arctan2(-l1 * np.sin(t), l2 + l1 * np.cos(t)) + branch
-            else:  # (l2 + l3 cos q3) sin q2 + l3 sin q3 cos q2 = 0
-                pinned = np.arctan2(-l3 * np.sin(t), l2 + l3 * np.cos(t)) + branch
-            ok = in_interval(pinned, ranges[other - 1].lower, ranges[other - 1].span)
-            q = np.empty(np.shape(t) + (3,))
-            q[..., 0] = b1
-            q[..., i - 1] = t
-            q[..., other - 1] = np.where(ok, pinned, np.nan)
-            return q
-
-        out += _param_runs(func, links, lim.lower, lim.lower + lim.span, fam)
-    return out
-
-
 # ---- traces of corners where both elbow branches sit on limits at one lock angle
 
 
@@ -338,119 +319,48 @@ def _branch_corner_traces(
 
     Then two separate intervals of good lock angles meet: a corner of the
     post-failure workspace ``f(iC(theta))`` that moves as ``theta`` runs over
-    ``A_i``, and whose trace can bound ``W_i``.
+    ``A_i``, and whose trace can bound ``W_i``. Every pair of faces is one
+    member (two for faces on one joint) of one vectorised family
+    (:func:`ftws.traces.corner_family`); pairs whose free joints both turn
+    joint 1 about the base are arcs (:func:`_concentric_trace`).
     """
     healthy = [j for j in JOINTS if j != locked]
     faces = [(j, v) for j in healthy for v in ranges[j - 1].ends()]
-    out: list[Curve | None] = []
+    lim = ranges[locked - 1]
+    # In order: per pair either its concentric arcs or its members (one per sign).
+    slots: list[list[Curve | None] | int] = []
+    pairs: list[tuple[tuple[int, float], tuple[int, float]]] = []
+    fams: list[str] = []
+    n_members = 0
     for a in range(len(faces)):
         for b in range(a + 1, len(faces)):
-            out += _corner_trace(links, locked, faces[a], faces[b], ranges, tag)
-    return out
-
-
-def _face_circle(
-    links: Sequence[float], locked: int, theta: Array, face: tuple[int, float]
-) -> tuple[Array, Array, Array]:
-    """Circle traced by the free healthy joint with ``q_locked = theta`` and ``q_j = v``.
-
-    Returns centres (K, 2), radii (K,) and the angle offset (K,) such that the
-    free joint is ``phi - offset``.
-    """
-    l1, l2, l3 = links
-    j, v = face
-    k = 6 - locked - j
-    theta = np.asarray(theta, dtype=float)
-    q = np.zeros(theta.shape + (3,))
-    q[..., locked - 1] = theta
-    q[..., j - 1] = v
-    # Reuse the arc construction, vectorised by hand for the three free joints.
-    if k == 1:
-        p0 = forward_kinematics(links, q)
-        center = np.zeros_like(p0)
-        radius = np.hypot(p0[..., 0], p0[..., 1])
-        offset = np.arctan2(p0[..., 1], p0[..., 0])
-    elif k == 2:
-        q1, q3 = q[..., 0], q[..., 2]
-        vx, vy = l2 + l3 * np.cos(q3), l3 * np.sin(q3)
-        center = l1 * np.stack([np.cos(q1), np.sin(q1)], axis=-1)
-        radius = np.hypot(vx, vy)
-        offset = q1 + np.arctan2(vy, vx)
+            face_a, face_b = faces[a], faces[b]
+            fam = f"{tag}:corner q{face_a[0]}=b,q{face_b[0]}=b"
+            ka = 6 - locked - face_a[0]
+            kb = 6 - locked - face_b[0]
+            if locked != 1 and ka == 1 and kb == 1:
+                slots.append(_concentric_trace(links, locked, face_a, face_b, ranges, fam))
+                continue
+            pairs.append((face_a, face_b))
+            for _ in (1.0, -1.0) if face_a[0] == face_b[0] else (0.0,):
+                slots.append(n_members)
+                fams.append(fam)
+                n_members += 1
+    if not pairs:
+        return [c for slot in slots if not isinstance(slot, int) for c in slot]
+    family, _ = corner_family(links, locked, pairs, ranges)
+    if locked == 1:
+        # Everything turns rigidly with joint 1: each corner traces an arc about the base.
+        q = family(np.full(n_members, lim.lower), np.arange(n_members))
+        per_member: list[list[Curve | None]] = [
+            _rotating_trace(links, q[m], lim, fams[m]) for m in range(n_members)
+        ]
     else:
-        q1, q2 = q[..., 0], q[..., 1]
-        center = np.stack(
-            [l1 * np.cos(q1) + l2 * np.cos(q1 + q2), l1 * np.sin(q1) + l2 * np.sin(q1 + q2)],
-            axis=-1,
-        )
-        radius = np.full(theta.shape, float(l3))
-        offset = q1 + q2
-    return center, radius, offset
-
-
-def _corner_trace(
-    links: Sequence[float],
-    locked: int,
-    face_a: tuple[int, float],
-    face_b: tuple[int, float],
-    ranges: Sequence[JointLimits],
-    tag: str,
-) -> list[Curve | None]:
-    fam = f"{tag}:corner q{face_a[0]}=b,q{face_b[0]}=b"
-    lim = ranges[locked - 1]
-    ka = 6 - locked - face_a[0]
-    kb = 6 - locked - face_b[0]
-    scale = float(sum(links))
-    if locked != 1 and ka == 1 and kb == 1:
-        return _concentric_trace(links, locked, face_a, face_b, ranges, fam)
+        runs = family_runs(family, fams, links, lim.lower, lim.lower + lim.span)
+        per_member = [list(member) for member in runs]
     out: list[Curve | None] = []
-    same_joint = face_a[0] == face_b[0]
-    # On two different joints the face circles always share the point of the one
-    # configuration on both faces (a corner of the box, already a candidate); the
-    # trace is their other meeting point, its mirror image across the line of centres.
-    signs = (1.0, -1.0) if same_joint else (0.0,)
-    for sign in signs:
-
-        def func(t: Array, sign: float = sign) -> Array:
-            t = np.asarray(t, dtype=float)
-            ca, ra, oa = _face_circle(links, locked, t, face_a)
-            cb, rb, ob = _face_circle(links, locked, t, face_b)
-            d = cb - ca
-            dist = np.hypot(d[..., 0], d[..., 1])
-            with np.errstate(divide="ignore", invalid="ignore"):
-                ux, uy = d[..., 0] / dist, d[..., 1] / dist
-                if same_joint:
-                    along = (dist**2 + ra**2 - rb**2) / (2 * dist)
-                    h2 = ra**2 - along**2
-                    ok = (dist > TANGENT_TOL * scale) & (h2 >= 0)
-                    h = np.sqrt(np.where(ok, h2, 0.0))
-                    px = ca[..., 0] + along * ux - sign * h * uy
-                    py = ca[..., 1] + along * uy + sign * h * ux
-                else:
-                    q0 = np.zeros(t.shape + (3,))
-                    q0[..., locked - 1] = t
-                    q0[..., face_a[0] - 1] = face_a[1]
-                    q0[..., face_b[0] - 1] = face_b[1]
-                    p0 = forward_kinematics(links, q0)
-                    rel = p0 - ca
-                    along = rel[..., 0] * ux + rel[..., 1] * uy
-                    px = 2 * (ca[..., 0] + along * ux) - p0[..., 0]
-                    py = 2 * (ca[..., 1] + along * uy) - p0[..., 1]
-                    ok = dist > TANGENT_TOL * scale
-            phia = np.arctan2(py - ca[..., 1], px - ca[..., 0])
-            phib = np.arctan2(py - cb[..., 1], px - cb[..., 0])
-            qa, qb = phia - oa, phib - ob
-            ok &= in_interval(qa, ranges[ka - 1].lower, ranges[ka - 1].span)
-            ok &= in_interval(qb, ranges[kb - 1].lower, ranges[kb - 1].span)
-            q = np.zeros(t.shape + (3,))
-            q[..., locked - 1] = t
-            q[..., face_a[0] - 1] = face_a[1]
-            q[..., ka - 1] = qa
-            return np.where(ok[..., None], q, np.nan)
-
-        if locked == 1:
-            out += _rotating_traces(func, links, lim, fam)
-        else:
-            out += _param_runs(func, links, lim.lower, lim.lower + lim.span, fam)
+    for slot in slots:
+        out += per_member[slot] if isinstance(slot, int) else slot
     return out
 
 
@@ -503,57 +413,10 @@ def _concentric_trace(
     return out
 
 
-def _rotating_traces(
-    func: Callable[[Array], Array], links: Sequence[float], lim: JointLimits, fam: str
+def _rotating_trace(
+    links: Sequence[float], q: Array, lim: JointLimits, fam: str
 ) -> list[Curve | None]:
-    """With joint 1 locked everything turns rigidly with it: corners trace arcs about the base."""
-    q = func(np.array([lim.lower]))[0]
+    """The arc about the base a corner ``q`` (at the lock angle ``lim.lower``) turns on."""
     if not np.all(np.isfinite(q)):
         return []
     return [_arc(links, (0.0, q[1], q[2]), 1, lim, fam)]
-
-
-def _param_runs(
-    func: Callable[[Array], Array],
-    links: Sequence[float],
-    t0: float,
-    t1: float,
-    fam: str,
-    samples: int = RUN_SAMPLES,
-) -> list[Curve | None]:
-    """Split ``[t0, t1]`` into runs where ``func`` is finite, ends refined by bisection."""
-    lengths = (float(links[0]), float(links[1]), float(links[2]))
-    forward = functools.partial(forward_kinematics, lengths)
-    scale = float(sum(lengths))
-    ts = np.linspace(t0, t1, samples)
-    valid = np.all(np.isfinite(func(ts)), axis=-1)
-    out: list[Curve | None] = []
-    k = 0
-    while k < samples:
-        if not valid[k]:
-            k += 1
-            continue
-        start = k
-        while k + 1 < samples and valid[k + 1]:
-            k += 1
-        stop = k
-        lo = ts[start] if start == 0 else _bisect_valid(func, ts[start], ts[start - 1])
-        hi = ts[stop] if stop == samples - 1 else _bisect_valid(func, ts[stop], ts[stop + 1])
-        if hi - lo > MERGE_TOL:
-            out.append(
-                ParamCurve(
-                    func=func, forward=forward, scale=scale, t0=float(lo), t1=float(hi), family=fam
-                )
-            )
-        k += 1
-    return out
-
-
-def _bisect_valid(func: Callable[[Array], Array], good: float, bad: float) -> float:
-    for _ in range(VALID_BISECT_STEPS):
-        mid = 0.5 * (good + bad)
-        if np.all(np.isfinite(func(np.array([mid])))):
-            good = mid
-        else:
-            bad = mid
-    return good

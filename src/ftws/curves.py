@@ -34,11 +34,26 @@ from .tolerances import (
     TANGENT_STEP,
 )
 
-__all__ = ["Arc", "ConfigFunction", "Curve", "ForwardMap", "ParamCurve", "Piece", "restrict_curve"]
+__all__ = [
+    "Arc",
+    "chord_green",
+    "coarse_key",
+    "ConfigFunction",
+    "Curve",
+    "FamilyFunction",
+    "FamilyMember",
+    "ForwardMap",
+    "ParamCurve",
+    "Piece",
+    "restrict_curve",
+]
 
 Array = npt.NDArray[np.float64]
+IntArray = npt.NDArray[np.intp]
 ConfigFunction = Callable[[Array], Array]
 ForwardMap = Callable[[Array], Array]
+#: ``family(t, member)``: configurations of curve ``member[k]`` at ``t[k]``, shape (M, n_joints).
+FamilyFunction = Callable[[Array, IntArray], Array]
 
 _PI = math.pi
 
@@ -112,15 +127,22 @@ class Arc:
     def point(self, t: npt.ArrayLike) -> Array:
         """Points at parameters ``t`` (angles, radians), shape ``t.shape + (2,)``."""
         t = np.asarray(t, dtype=float)
-        return np.stack(
-            [self.center[0] + self.radius * np.cos(t), self.center[1] + self.radius * np.sin(t)],
-            axis=-1,
-        )
+        out = np.empty(t.shape + (2,))
+        out[..., 0] = self.center[0] + self.radius * np.cos(t)
+        out[..., 1] = self.center[1] + self.radius * np.sin(t)
+        return out
 
     def tangent(self, t: npt.ArrayLike) -> Array:
         """Derivative ``d point / dt``."""
         t = np.asarray(t, dtype=float)
-        return self.radius * np.stack([-np.sin(t), np.cos(t)], axis=-1)
+        out = np.empty(t.shape + (2,))
+        out[..., 0] = self.radius * -np.sin(t)
+        out[..., 1] = self.radius * np.cos(t)
+        return out
+
+    def point_and_tangent(self, t: Array) -> tuple[Array, Array]:
+        """:meth:`point` and :meth:`tangent` at parameters ``t``."""
+        return self.point(t), self.tangent(t)
 
     def joints(self, t: npt.ArrayLike) -> Array:
         """Configurations (radians) that map to ``point(t)``, shape ``t.shape + (n_joints,)``."""
@@ -152,6 +174,35 @@ class Arc:
         """Samples of the whole arc and their points, within ``max_error``."""
         ts = self.samples(self.t0, self.t1, max_error)
         return ts, self.point(ts)
+
+
+@dataclass(frozen=True, eq=False)
+class FamilyMember:
+    """The configuration function of one curve of a family of curves evaluated together.
+
+    ``family(t, member)`` gives the configurations of curve ``member[k]`` at
+    ``t[k]``; calling this object evaluates curve ``member`` alone. Curves
+    whose functions are members of one family (the corner traces of a region)
+    are evaluated in one call, whichever member each parameter belongs to
+    (:func:`param_points_and_tangents` and the meeting searches group curves
+    by :func:`batch_key`).
+
+    Examples
+    --------
+    >>> def lines(t, member):  # member m is the line q = (t, m t)
+    ...     return np.stack([t, member * t], axis=-1)
+    >>> FamilyMember(lines, 2)(np.array([1.0, 2.0])).tolist()
+    [[1.0, 2.0], [2.0, 4.0]]
+    """
+
+    family: FamilyFunction
+    member: int
+
+    def __call__(self, t: Array) -> Array:
+        """Configurations of this member at parameters ``t`` (any shape)."""
+        t = np.asarray(t, dtype=float)
+        q = self.family(t.ravel(), np.full(t.size, self.member, dtype=np.intp))
+        return q.reshape(t.shape + q.shape[-1:])
 
 
 @dataclass(eq=False)
@@ -189,6 +240,16 @@ class ParamCurve:
         d = (tb - ta)[..., None]
         return (self.point(tb) - self.point(ta)) / np.where(d > 0, d, 1.0)
 
+    def point_and_tangent(self, t: Array) -> tuple[Array, Array]:
+        """:meth:`point` and :meth:`tangent` (the same values) from one evaluation of ``func``."""
+        h = TANGENT_STEP * max(1.0, self.t1 - self.t0)
+        ta = np.clip(t - h, self.t0, self.t1)
+        tb = np.clip(t + h, self.t0, self.t1)
+        n = len(t)
+        p = self.point(np.concatenate([t, ta, tb]))
+        d = (tb - ta)[..., None]
+        return p[:n], (p[2 * n :] - p[n : 2 * n]) / np.where(d > 0, d, 1.0)
+
     def green(self, ta: float, tb: float) -> float:
         """``1/2 * integral (x dy - y dx)`` from ``ta`` to ``tb``.
 
@@ -198,33 +259,67 @@ class ParamCurve:
         triangle, as Simpson's rule). The chords alone are already within
         ``GREEN_CHORD_ERROR * scale * length`` of the exact value.
         """
-        ts = self.samples(ta, tb, GREEN_CHORD_ERROR * self.scale)
-        p = self.point(ts)
-        pm = self.point(0.5 * (ts[:-1] + ts[1:]))
-        p0, p1 = p[:-1], p[1:]
-        chords = 0.5 * (p0[:, 0] * p1[:, 1] - p0[:, 1] * p1[:, 0])
-        d1, dm = p1 - p0, pm - p0
-        # The parabolic segment between a chord and the curve is 4/3 of the triangle
-        # (p0, pm, p1); it adds to the area where the curve bulges to the right of the
-        # chord (outwards along a counter-clockwise loop): (2/3) * cross(dm, d1).
-        bulge = (2.0 / 3.0) * (dm[:, 0] * d1[:, 1] - dm[:, 1] * d1[:, 0])
-        return float(np.sum(chords) + np.sum(bulge))
+        ts, p = self.sampled_points(ta, tb, GREEN_CHORD_ERROR * self.scale)
+        return chord_green(p, self.point(0.5 * (ts[:-1] + ts[1:])))
 
     def coarse(self, max_error: float) -> tuple[Array, Array]:
         """Samples of the whole curve and their points, within ``max_error`` (cached)."""
-        key = f"coarse:{max_error!r}:{self.t0!r}:{self.t1!r}"
+        key = coarse_key(self, max_error)
         if key not in self._cache:
-            ts = self.samples(self.t0, self.t1, max_error)
-            self._cache[key] = np.stack([ts, *self.point(ts).T], axis=1)
+            ts, pts = self.sampled_points(self.t0, self.t1, max_error, remember=True)
+            self._cache[key] = np.concatenate([ts[:, None], pts], axis=1)
         data = self._cache[key]
         return data[:, 0], data[:, 1:]
 
     def samples(self, ta: float, tb: float, max_error: float) -> Array:
         """Parameters from ``ta`` to ``tb``, refined until chords deviate at most ``max_error``."""
+        return self.sampled_points(ta, tb, max_error)[0]
+
+    def _remembered_points(self, t: Array) -> Array:
+        """``point(t)``, reusing the points :meth:`sampled_points` evaluated before.
+
+        A coarser sampling of the same range tests a subtree of the chords of a
+        finer one, so its points and mid-points were all evaluated already.
+        """
+        memo = self._cache.get("points")
+        if memo is None:
+            pts = self.point(t)
+            order = np.argsort(t, kind="stable")
+            self._cache["points"] = np.concatenate([t[order, None], pts[order]], axis=1)
+            return pts
+        known_t, known_p = memo[:, 0], memo[:, 1:]
+        at = np.minimum(np.searchsorted(known_t, t), len(known_t) - 1)
+        hit = known_t[at] == t
+        if hit.all():
+            return known_p[at]
+        out = np.empty(t.shape + (2,))
+        out[hit] = known_p[at[hit]]
+        miss = ~hit
+        out[miss] = self.point(t[miss])
+        both = np.concatenate([memo, np.concatenate([t[miss, None], out[miss]], axis=1)])
+        self._cache["points"] = both[np.argsort(both[:, 0], kind="stable")]
+        return out
+
+    def sampled_points(
+        self, ta: float, tb: float, max_error: float, remember: bool = False
+    ) -> tuple[Array, Array]:
+        """:meth:`samples` and the points there, shape (M,) and (M, 2).
+
+        Each round halves the chords that deviate too much; only the new
+        chords are tested again (the others keep their verdict), so every
+        parameter is evaluated once. With ``remember``, points are kept on the
+        curve and reused by the next remembering call (the coarse samplings of
+        the intersection search, at three tolerances over the whole curve).
+        """
+        point = self._remembered_points if remember else self.point
         ts = np.linspace(ta, tb, CURVE_START_SAMPLES)
+        pts = point(ts)
+        # Chords still to test: their start indices into ts.
+        todo = np.arange(len(ts) - 1)
         for _ in range(CURVE_REFINE_ROUNDS):
-            mid = 0.5 * (ts[:-1] + ts[1:])
-            p0, p1, pm = self.point(ts[:-1]), self.point(ts[1:]), self.point(mid)
+            mid = 0.5 * (ts[todo] + ts[todo + 1])
+            pm = point(mid)
+            p0, p1 = pts[todo], pts[todo + 1]
             chord = p1 - p0
             length = np.hypot(chord[:, 0], chord[:, 1])
             rel = pm - p0
@@ -233,11 +328,18 @@ class ParamCurve:
             )
             # A chord much shorter than its mid-point offset is a cusp-like end: refine it too.
             dev = np.maximum(dev, np.where(length > 0, 0.0, np.hypot(rel[:, 0], rel[:, 1])))
-            bad = (dev > max_error) & (np.diff(ts) > MIN_PARAM_GAP)
+            bad = (dev > max_error) & ((ts[todo + 1] - ts[todo]) > MIN_PARAM_GAP)
             if not bad.any() or len(ts) > CURVE_MAX_SAMPLES:
                 break
-            ts = np.sort(np.concatenate([ts, mid[bad]]))
-        return ts
+            # Insert the bad chords' mid-points after their starts; the two halves
+            # of each are the chords to test next.
+            at = todo[bad] + 1
+            ts = np.insert(ts, at, mid[bad])
+            pts = np.insert(pts, at, pm[bad], axis=0)
+            new = at + np.arange(len(at))  # positions of the inserted points
+            todo = np.concatenate([new - 1, new])
+            todo.sort()
+        return ts, pts
 
 
 Curve = Arc | ParamCurve
@@ -266,6 +368,8 @@ class Piece:
 
     def polyline(self, max_error: float) -> Array:
         """Points along the piece, shape (M, 2), at most ``max_error`` from the curve."""
+        if isinstance(self.curve, ParamCurve):
+            return self.curve.sampled_points(self.ta, self.tb, max_error)[1]
         return self.curve.point(self.curve.samples(self.ta, self.tb, max_error))
 
     def green(self) -> float:
@@ -275,6 +379,23 @@ class Piece:
     def joints(self, n: int = 2) -> Array:
         """``n`` configurations (radians) evenly along the piece, shape (n, n_joints)."""
         return self.curve.joints(np.linspace(self.ta, self.tb, n))
+
+
+def coarse_key(curve: ParamCurve, max_error: float) -> str:
+    """The cache key of :meth:`ParamCurve.coarse` at ``max_error``."""
+    return f"coarse:{max_error!r}:{curve.t0!r}:{curve.t1!r}"
+
+
+def chord_green(p: Array, pm: Array) -> float:
+    """Green's sum over the chords of ``p`` with the parabolic correction through ``pm``."""
+    p0, p1 = p[:-1], p[1:]
+    chords = 0.5 * (p0[:, 0] * p1[:, 1] - p0[:, 1] * p1[:, 0])
+    d1, dm = p1 - p0, pm - p0
+    # The parabolic segment between a chord and the curve is 4/3 of the triangle
+    # (p0, pm, p1); it adds to the area where the curve bulges to the right of the
+    # chord (outwards along a counter-clockwise loop): (2/3) * cross(dm, d1).
+    bulge = (2.0 / 3.0) * (dm[:, 0] * d1[:, 1] - dm[:, 1] * d1[:, 0])
+    return float(np.sum(chords) + np.sum(bulge))
 
 
 def restrict_curve(curve: Curve, ta: float, tb: float) -> Curve:

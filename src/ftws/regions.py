@@ -31,10 +31,10 @@ from dataclasses import dataclass, replace
 import numpy as np
 import numpy.typing as npt
 import shapely
-from scipy.spatial import cKDTree
 
 from .angles import interval_offset
-from .arrangement import Arc, Curve, Piece, restrict_curve, split_into_pieces
+from .arrangement import Arc, Curve, ParamCurve, Piece, restrict_curve, split_into_pieces
+from .batches import param_points_and_tangents, pieces_green
 from .tolerances import (
     AREA_ROUNDING,
     BISECT_STEPS,
@@ -118,8 +118,14 @@ class Region:
     key: Hashable = None
 
 
-def _distance_to_curves(points: Array, curves: Sequence[Curve], scale: float) -> Array:
-    """Distance from each point to each curve, shape (N, C) (arcs exactly, others by polyline)."""
+def _distance_to_curves(
+    points: Array, curves: Sequence[Curve], scale: float, within: float = np.inf
+) -> Array:
+    """Distance from each point to each curve, shape (N, C) (arcs exactly, others by polyline).
+
+    Distances beyond ``within`` may come back as infinity (the circle of an
+    arc, or the box of another curve's polyline, is farther than that).
+    """
     out = np.empty((len(points), len(curves)))
     arcs = [k for k, c in enumerate(curves) if isinstance(c, Arc)]
     if arcs:
@@ -129,22 +135,35 @@ def _distance_to_curves(points: Array, curves: Sequence[Curve], scale: float) ->
         phi0 = np.array([a.phi0 for a in arc_list])
         span = np.array([a.span for a in arc_list])
         rel = points[:, None, :] - cen[None]
-        dist_c = np.hypot(rel[..., 0], rel[..., 1])
-        ang = np.arctan2(rel[..., 1], rel[..., 0])
-        on = interval_offset(ang, phi0[None]) <= span[None]
-        radial = np.abs(dist_c - rad[None])
-        ends = []
-        for t in (phi0, phi0 + span):
-            e = cen + rad[:, None] * np.stack([np.cos(t), np.sin(t)], axis=-1)
-            d = points[:, None, :] - e[None]
-            ends.append(np.hypot(d[..., 0], d[..., 1]))
-        out[:, arcs] = np.where(on, radial, np.minimum(ends[0], ends[1]))
-    for k, c in enumerate(curves):
-        if isinstance(c, Arc):
-            continue
-        poly = c.point(c.samples(c.t0, c.t1, SIDE_POLYLINE_ERROR * scale))
-        seg = shapely.linestrings(poly)
-        out[:, k] = shapely.distance(shapely.points(points), seg)
+        radial = np.abs(np.hypot(rel[..., 0], rel[..., 1]) - rad[None])
+        # No point of an arc is nearer than its circle: only the pairs within reach
+        # of the circle are measured (the angle, the ends), the others stay far.
+        pi, ai = np.nonzero(radial <= within)
+        near = np.full(radial.shape, np.inf)
+        if len(pi):
+            d = rel[pi, ai]
+            on = interval_offset(np.arctan2(d[:, 1], d[:, 0]), phi0[ai]) <= span[ai]
+            ends = []
+            for t in (phi0[ai], phi0[ai] + span[ai]):
+                ex = points[pi, 0] - (cen[ai, 0] + rad[ai] * np.cos(t))
+                ey = points[pi, 1] - (cen[ai, 1] + rad[ai] * np.sin(t))
+                ends.append(np.hypot(ex, ey))
+            near[pi, ai] = np.where(on, radial[pi, ai], np.minimum(ends[0], ends[1]))
+        out[:, arcs] = near
+    others = [k for k, c in enumerate(curves) if not isinstance(c, Arc)]
+    if others:
+        polys = [curves[k].coarse(SIDE_POLYLINE_ERROR * scale)[1] for k in others]
+        lo = np.array([p.min(axis=0) for p in polys])
+        hi = np.array([p.max(axis=0) for p in polys])
+        # Only the (point, curve) pairs whose box is within reach are measured, in
+        # one shapely call; the others stay infinitely far.
+        gap = np.maximum(np.maximum(lo[None] - points[:, None], points[:, None] - hi[None]), 0.0)
+        pi, ci = np.nonzero(np.hypot(gap[..., 0], gap[..., 1]) <= within)
+        near = np.full((len(points), len(others)), np.inf)
+        if len(pi):
+            lines = np.array([shapely.linestrings(p) for p in polys])
+            near[pi, ci] = shapely.distance(shapely.points(points[pi]), lines[ci])
+        out[:, others] = near
     return out
 
 
@@ -172,12 +191,15 @@ def _side_tests(
         e = np.stack([np.cos(t[is_arc]), np.sin(t[is_arc])], axis=-1)
         mid[is_arc] = cen + rad * e
         tan[is_arc] = rad * np.stack([-e[:, 1], e[:, 0]], axis=-1)
-    for k in np.flatnonzero(~is_arc).tolist():
-        mid[k] = curves_of[k].point(np.array(t[k]))
-        tan[k] = curves_of[k].tangent(np.array(t[k]))
+    others = np.flatnonzero(~is_arc)
+    if len(others):
+        mid[others], tan[others] = param_points_and_tangents(
+            [_param(curves_of[k]) for k in others.tolist()], t[others]
+        )
     norm = np.hypot(tan[:, 0], tan[:, 1])
     normal = np.stack([-tan[:, 1], tan[:, 0]], axis=-1) / np.where(norm > 0, norm, 1.0)[:, None]
-    dist = _distance_to_curves(mid, curves, scale)
+    # Only distances below EPS_MAX / EPS_FRACTION change an offset (it is clipped).
+    dist = _distance_to_curves(mid, curves, scale, 2.0 * EPS_MAX * scale / EPS_FRACTION)
     # The piece's own curve, and any lying on top of it: closer than the smallest
     # offset allows to stay on this side of (EPS_MIN / EPS_FRACTION), the two are
     # one boundary (nearly coincident circles from limits 1e-7 degrees apart).
@@ -204,6 +226,12 @@ def _side_tests(
     eps = np.clip(EPS_FRACTION * nearest, EPS_MIN * scale, EPS_MAX * scale)
     inside = membership(np.concatenate([mid + eps[:, None] * normal, mid - eps[:, None] * normal]))
     return inside[:n], inside[n:], norm
+
+
+def _param(curve: Curve) -> ParamCurve:
+    """A curve known not to be an arc, as a ParamCurve (for the type checker)."""
+    assert isinstance(curve, ParamCurve)
+    return curve
 
 
 def classify_pieces(
@@ -238,8 +266,11 @@ def _oriented_points(boundary: Sequence[BoundaryPiece]) -> Array:
         rad = np.array([a.radius for a in arcs])[:, None, None]
         ang = t[is_arc]
         out[is_arc] = cen + rad * np.stack([np.cos(ang), np.sin(ang)], axis=-1)
-    for k in np.flatnonzero(~is_arc).tolist():
-        out[k] = boundary[k].piece.curve.point(t[k])
+    others = np.flatnonzero(~is_arc)
+    if len(others):
+        owners = [_param(boundary[k].piece.curve) for k in others.tolist() for _ in range(3)]
+        pts, _ = param_points_and_tangents(owners, t[others].ravel(), tangents=False)
+        out[others] = pts.reshape(len(others), 3, 2)
     backward = np.array([bp.orientation < 0 for bp in boundary], dtype=bool)
     out[backward] = out[backward, ::-1]
     return out
@@ -279,6 +310,8 @@ def _close_pairs(a: Array, b: Array, tol: float) -> list[tuple[int, int]]:
         d = np.sqrt(((a[:, None, :] - b[None, :, :]) ** 2).sum(axis=-1))
         np.fill_diagonal(d, np.inf)
         return [(int(i), int(j)) for i, j in np.argwhere(d <= tol)]
+    from scipy.spatial import cKDTree  # imported here: scipy.spatial is slow to load
+
     near = cKDTree(b).query_ball_point(a, tol)
     return [(i, int(j)) for i, js in enumerate(near) for j in js if j != i]
 
@@ -346,7 +379,14 @@ def _snap_ends(lines: list[Array], tol: float) -> None:
             a = int(parent[a])
         return a
 
-    for a, b in cKDTree(ends).query_pairs(tol):
+    if len(ends) <= 2 * DENSE_PAIRS:
+        d2 = ((ends[:, None, :] - ends[None, :, :]) ** 2).sum(axis=-1)
+        pairs = np.argwhere(np.triu(d2 <= tol * tol, 1)).tolist()
+    else:
+        from scipy.spatial import cKDTree  # imported here: scipy.spatial is slow to load
+
+        pairs = cKDTree(ends).query_pairs(tol)
+    for a, b in pairs:
         ra, rb = find(a), find(b)
         if ra != rb:
             parent[max(ra, rb)] = min(ra, rb)
@@ -397,12 +437,15 @@ def build_region(
     max_error: float,
     *,
     key: Hashable = None,
+    groups: Sequence[int] | None = None,
 ) -> Region:
     """Split, classify and assemble one region from its candidate curves.
 
     ``membership`` is the exact test of the region (points ``(N, 2)`` to
     ``(N,)`` bool): this module knows no kinematics. ``key`` becomes
-    :attr:`Region.key` (a unique key when it is None).
+    :attr:`Region.key` (a unique key when it is None). ``groups`` labels
+    curves already split against each other (see
+    :func:`ftws.arrangement.split_into_pieces`).
 
     The polygon's area must match the exact area within ``perimeter *
     max_error`` (its chords' deviation). Where a region has features thinner
@@ -419,16 +462,19 @@ def build_region(
     >>> empty.area, empty.components, empty.geometry.is_empty
     (0.0, 0, True)
     """
-    pieces = split_into_pieces(curves, scale)
+    pieces = split_into_pieces(curves, scale, groups)
     boundary = classify_pieces(pieces, curves, membership, scale)
     area = _green_area(boundary, scale)
     error = max_error
     exact = True
     checked = False
-    for _ in range(REFINE_STEPS):
+    fallback = True
+    for step in range(REFINE_STEPS):
         geometry, perimeter = polygons_from_boundary(boundary, membership, scale, error)
         agrees = abs(geometry.area - area) <= perimeter * error + AREA_ROUNDING * scale * scale
-        if agrees and boundary_is_closed(boundary, CLOSED_TOL * scale):
+        closed = boundary_is_closed(boundary, CLOSED_TOL * scale)
+        if agrees and closed:
+            fallback = False
             break
         if not checked:
             # First suspect a meeting point the splitter missed: cut the pieces
@@ -441,7 +487,14 @@ def build_region(
                 area = _green_area(boundary, scale)
                 continue
         error /= 10.0
-    else:
+        if not closed:
+            # No finer polygon can close the pieces (closure does not depend on
+            # the resolution): the remaining steps would only end in the fallback,
+            # so go there at the resolution they would reach.
+            for _ in range(step + 1, REFINE_STEPS):
+                error /= 10.0
+            break
+    if fallback:
         # The pieces' two-sided tests disagree with the faces they enclose (a
         # near-degenerate arrangement). Fall back on the whole arrangement: every
         # face of all candidate pieces is kept or dropped by the exact test, which
@@ -480,12 +533,15 @@ def boundary_is_closed(boundary: Sequence[BoundaryPiece], tol: float) -> bool:
     if len(boundary) <= DENSE_PAIRS:
         gaps = np.sqrt(((stops[:, None, :] - starts[None, :, :]) ** 2).sum(axis=-1))
         return bool(np.all(gaps.min(axis=1) <= tol))
+    from scipy.spatial import cKDTree  # imported here: scipy.spatial is slow to load
+
     dist, _ = cKDTree(starts).query(stops)
     return bool(np.all(dist <= tol))
 
 
 def _green_area(boundary: Sequence[BoundaryPiece], scale: float) -> float:
-    area = float(sum(bp.orientation * bp.piece.green() for bp in boundary))
+    greens = pieces_green([bp.piece for bp in boundary])
+    area = float(sum(bp.orientation * g for bp, g in zip(boundary, greens)))
     return max(area, 0.0) if area > -AREA_ROUNDING * scale * scale else area
 
 

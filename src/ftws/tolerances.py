@@ -46,6 +46,7 @@ __all__ = [
     "CURVE_COARSE_ERROR",
     "SELF_COARSE_ERROR",
     "ARC_COARSE_ERROR",
+    "CHORD_BOX_SLACK",
     "TOUCH_SEED_TOL",
     "PIN_FK_TOL",
     "NEWTON_TOL",
@@ -79,6 +80,8 @@ __all__ = [
     "REFINED_GAP2",
     "LM_DAMPING_START",
     "LM_DAMPING_STALL",
+    "STALL_GAP2",
+    "STALL_GAIN",
     "TINY",
     "EPS_FRACTION",
     "COS_SLACK",
@@ -98,13 +101,17 @@ __all__ = [
     "CHECK_SAMPLES",
     "REFINE_STEPS",
     "DENSE_PAIRS",
+    "FEW_CUTS",
+    "CHORD_BLOCK",
     "BISECT_STEPS",
     "COPY_SAMPLES",
     "COPY_BISECT_STEPS",
     "ZERO_END_SAMPLES",
     "RUN_SAMPLES",
     "VALID_BISECT_STEPS",
+    "SECTIONS",
     "REFINE_MEETING_ITERS",
+    "STALL_STEPS",
     "ROOT_ITERS",
     "TOUCH_SEARCH_ITERS",
     "CURVE_START_SAMPLES",
@@ -166,6 +173,8 @@ CURVE_COARSE_ERROR = 2e-3
 SELF_COARSE_ERROR = 1e-4
 #: Chord error of the coarse samples seeding curve-arc meeting points.
 ARC_COARSE_ERROR = 1e-3
+#: Chord boxes grow by this when pairing chords for self-crossings (no rounding loses a pair).
+CHORD_BOX_SLACK = 1e-9
 #: A local minimum of a curve's distance to a circle below this seeds a tangency search.
 TOUCH_SEED_TOL = 1e-2
 #: A pinned self-motion crossing must still reach the point within this.
@@ -235,6 +244,10 @@ REFINED_GAP2 = 1e-24
 LM_DAMPING_START = 1e-6
 #: A meeting refinement whose damping grows past this has stalled (no meeting there).
 LM_DAMPING_STALL = 1e4
+#: A meeting refinement whose squared gap stays above this (relative to the squared extent) ...
+STALL_GAP2 = 1e-14
+#: ... and shrank by less than this fraction over STALL_STEPS steps has stalled (no meeting).
+STALL_GAIN = 1e-4
 #: Guard against division by zero in the meeting refinement.
 TINY = 1e-300
 #: The side-test offset never exceeds this fraction of the distance to the nearest other curve.
@@ -275,24 +288,32 @@ CHECK_SAMPLES = 9
 REFINE_STEPS = 5
 #: Up to this many pieces, close pairs are found from the full distance matrix.
 DENSE_PAIRS = 200
+#: Up to this many cuts in all, the split orders them in plain Python (same floats as arrays).
+FEW_CUTS = 400
+#: Chords per block when pairing chords whose boxes overlap (self-crossing search).
+CHORD_BLOCK = 32
 #: Bisection steps locating a change of the two-sided test along a piece.
 BISECT_STEPS = 40
 #: Points of a non-circular candidate checked against the arcs for retraced stretches.
 COPY_SAMPLES = 257
-#: Bisection steps locating the end of a retraced stretch.
+#: Precision (in bisection steps, bits) locating the end of a retraced stretch.
 COPY_BISECT_STEPS = 48
 #: Extra samples in a coarse interval that ends on a circle (a hidden crossing next to it).
 ZERO_END_SAMPLES = 16
 #: Samples locating the runs where a non-circular candidate family is defined.
 RUN_SAMPLES = 181
-#: Bisection steps locating the end of such a run.
+#: Precision (in bisection steps, bits) locating the end of such a run.
 VALID_BISECT_STEPS = 60
+#: Points per bracket and step of a multi-section search (each step narrows it 16 times).
+SECTIONS = 15
 #: Levenberg-Marquardt iterations of a meeting refinement.
 REFINE_MEETING_ITERS = 60
+#: Steps over which a meeting refinement's progress is judged (see STALL_GAIN).
+STALL_STEPS = 4
 #: Iterations of the bracketed (Illinois) root search.
 ROOT_ITERS = 40
-#: Golden-section steps of a tangency search.
-TOUCH_SEARCH_ITERS = 40
+#: Multi-section steps of a tangency search (each keeps 2 of 16 sub-intervals: 8**-12 in all).
+TOUCH_SEARCH_ITERS = 12
 #: Initial samples of a non-circular curve, refinement rounds, and the most samples kept.
 CURVE_START_SAMPLES = 33
 CURVE_REFINE_ROUNDS = 64

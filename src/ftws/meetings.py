@@ -1,0 +1,730 @@
+"""Where plane curves meet: the meeting points the arrangement is cut at.
+
+Arcs meet in closed form (:func:`arc_meetings`, which also groups arcs that
+lie on one circle); a :class:`~ftws.curves.ParamCurve` meets arcs at the
+roots and near-zero minima of its exact signed distance to each circle
+(:func:`curve_arc_params`), and other curves and itself where the chords of
+coarse polylines come close, refined by least squares on both parameters
+(:func:`curve_curve_params`, :func:`self_crossing_params`). No kinematics and
+no robot: :mod:`ftws.arrangement` cuts the curves at these points.
+
+Lengths are in the units of the curves; every tolerance is relative to a
+length ``scale`` (the robot's reach) and named in :mod:`ftws.tolerances`.
+Angles and arc parameters are in radians.
+
+>>> a = Arc.from_circle((0.0, 0.0), 1.0, 0.0, 2 * math.pi)
+>>> b = Arc.from_circle((1.0, 0.0), 1.0, 0.0, 2 * math.pi)
+>>> [round(s / math.pi, 12) for s, _ in intersection_params(a, b, scale=2.0)]
+[0.333333333333, 1.666666666667]
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+
+import numpy as np
+import numpy.typing as npt
+
+from .angles import angle_offset
+from .batches import CurveBatch, prefetch_coarse
+from .curves import Arc, Curve, ParamCurve
+from .tolerances import (
+    ANGLE_TOL,
+    ARC_COARSE_ERROR,
+    CHORD_BLOCK,
+    CHORD_BOX_SLACK,
+    CURVE_COARSE_ERROR,
+    HIT_PARAM_TOL,
+    JUNCTION_TOL,
+    LM_DAMPING_STALL,
+    LM_DAMPING_START,
+    MEETING_PARAM_TOL,
+    MEETING_TOL,
+    REFINE_MEETING_ITERS,
+    REFINED_GAP2,
+    ROOT_ITERS,
+    ROOT_PARAM_TOL,
+    SECTIONS,
+    SELF_COARSE_ERROR,
+    SELF_PARAM_GAP,
+    STALL_GAIN,
+    STALL_GAP2,
+    STALL_STEPS,
+    TANGENT_TOL,
+    TINY,
+    TOUCH_SEARCH_ITERS,
+    TOUCH_SEED_TOL,
+    TWO_PI,
+    ZERO_END_SAMPLES,
+)
+
+__all__ = [
+    "arc_meetings",
+    "arc_param",
+    "curve_boxes_near",
+    "curve_arc_params",
+    "curve_curve_params",
+    "curve_meetings",
+    "intersection_params",
+    "prefetch_samples",
+    "self_crossing_params",
+]
+
+Array = npt.NDArray[np.float64]
+IntArray = npt.NDArray[np.intp]
+
+
+def _arc_arc_params(a: Arc, b: Arc, scale: float) -> list[tuple[float, float]]:
+    """Parameters ``(ta, tb)`` where two arcs meet (closed form)."""
+    ax, ay = a.center
+    bx, by = b.center
+    dx, dy = bx - ax, by - ay
+    d = math.hypot(dx, dy)
+    near = TANGENT_TOL * scale
+    out: list[tuple[float, float]] = []
+    if d <= near and abs(a.radius - b.radius) <= near:
+        # One circle: split each arc where the other starts or ends.
+        for t in (b.t0, b.t1):
+            if _on_arc(a, t):
+                out.append((t, t))
+        for t in (a.t0, a.t1):
+            if _on_arc(b, t):
+                out.append((t, t))
+        return out
+    if d <= near or d > a.radius + b.radius + near or d < abs(a.radius - b.radius) - near:
+        return out
+    along = (d * d + a.radius**2 - b.radius**2) / (2 * d)
+    h2 = a.radius**2 - along**2
+    h = math.sqrt(h2) if h2 > 0 else 0.0
+    ux, uy = dx / d, dy / d
+    signs = (0.0,) if h <= near else (1.0, -1.0)
+    for s in signs:
+        px = ax + along * ux - s * h * uy
+        py = ay + along * uy + s * h * ux
+        ta = math.atan2(py - ay, px - ax)
+        tb = math.atan2(py - by, px - bx)
+        if _on_arc(a, ta) and _on_arc(b, tb):
+            out.append((ta, tb))
+    return out
+
+
+def _on_arc(arc: Arc, t: float, slack: float = ANGLE_TOL) -> bool:
+    u = angle_offset(t, arc.phi0)
+    return u <= arc.span + slack or u >= TWO_PI - slack
+
+
+def _to_param(arc: Arc, t: float) -> float:
+    """Map an angle onto ``[t0, t1]`` of the arc (clamped to the nearer end when off it)."""
+    u = angle_offset(t, arc.phi0)
+    if u > arc.span and u - arc.span > TWO_PI - u:
+        u = 0.0  # just before the start
+    return arc.phi0 + min(u, arc.span)
+
+
+def _nearest_on_segments(points: Array, a0: Array, a1: Array) -> Array:
+    """Distance from each point to the nearest of the segments ``a0 -> a1``, shape (N,)."""
+    d = a1 - a0
+    len2 = np.einsum("ij,ij->i", d, d)
+    rel = points[:, None, :] - a0[None]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u = np.clip(np.einsum("nij,ij->ni", rel, d) / np.where(len2 > 0, len2, 1.0), 0.0, 1.0)
+    foot = a0[None] + u[..., None] * d[None]
+    dist = np.hypot(points[:, None, 0] - foot[..., 0], points[:, None, 1] - foot[..., 1])
+    return dist.min(axis=1)
+
+
+def prefetch_samples(curves: Sequence[ParamCurve], scale: float) -> None:
+    """Sample every curve for the meeting searches at once (one call per family and round).
+
+    The finest of the searches' coarse polylines is sampled for all curves
+    together (:func:`~ftws.curves.prefetch_coarse`); the coarser ones then
+    reuse its points.
+    """
+    finest = min(ARC_COARSE_ERROR, CURVE_COARSE_ERROR, SELF_COARSE_ERROR)
+    prefetch_coarse(curves, finest * scale)
+
+
+def curve_boxes_near(curves: Sequence[Curve], scale: float) -> npt.NDArray[np.bool_]:
+    """Which pairs of curves that are not circles pass :func:`curve_curve_params`' box test.
+
+    The same test on the same cached polylines, for all pairs at once (shape
+    (n, n), False for pairs with an arc), so that pairs whose boxes lie apart
+    are not visited.
+    """
+    n = len(curves)
+    if sum(isinstance(c, ParamCurve) for c in curves) < 2:
+        return np.zeros((n, n), dtype=bool)
+    coarse = CURVE_COARSE_ERROR * scale
+    lo = np.full((n, 2), np.inf)
+    hi = np.full((n, 2), -np.inf)
+    for k, c in enumerate(curves):
+        if isinstance(c, ParamCurve):
+            _, pts = _coarse(c, coarse)
+            lo[k], hi[k] = pts.min(0), pts.max(0)
+    apart = (lo[:, None, :] > hi[None, :, :] + 2 * coarse).any(-1)
+    return ~(apart | apart.T)
+
+
+def curve_curve_params(a: ParamCurve, b: ParamCurve, scale: float) -> list[tuple[float, float]]:
+    """Meeting points of two curves that are not circles, crossings and tangencies alike.
+
+    Local minima of the distance from ``a``'s samples to ``b`` that come close
+    to zero are refined by least squares on both parameters; a refined gap
+    below ``MEETING_TOL * scale`` is a meeting point (see :func:`curve_meetings`).
+    """
+    return curve_meetings([a, b], [(0, 1)], scale)[0]
+
+
+def _polyline_data(curve: ParamCurve, scale: float) -> tuple[Array, ...]:
+    """A curve's coarse polyline for the pair seeds and what every pair needs of it.
+
+    ``(ts, pts, lo, hi, step, s0, s1, seg_lo, seg_hi)``: samples, points, the
+    box, the longest chord, the chords' ends and their boxes.
+    """
+    ts, pts = _coarse(curve, CURVE_COARSE_ERROR * scale)
+    step = float(np.hypot(*np.diff(pts, axis=0).T).max()) if len(pts) > 1 else 0.0
+    s0, s1 = pts[:-1], pts[1:]
+    return (
+        ts,
+        pts,
+        pts.min(0),
+        pts.max(0),
+        np.array(step),
+        s0,
+        s1,
+        np.minimum(s0, s1),
+        np.maximum(s0, s1),
+    )
+
+
+def _pair_seeds(da: tuple[Array, ...], db: tuple[Array, ...], scale: float) -> tuple[Array, Array]:
+    """Starts ``(s, t)`` of the meeting refinement of two curves: near local minima.
+
+    ``da``, ``db`` are the curves' :func:`_polyline_data`.
+    """
+    none = np.zeros(0)
+    coarse = CURVE_COARSE_ERROR * scale
+    ta, pa, lo_a, hi_a, step, _, _, _, _ = da
+    tb, pb, lo_b, hi_b, _, s0, s1, seg_lo, seg_hi = db
+    # Cheap rejection: bounding boxes apart.
+    if (lo_a > hi_b + 2 * coarse).any() or (lo_b > hi_a + 2 * coarse).any():
+        return none, none
+    reach = 2 * coarse + 0.5 * float(step)
+    # Only points of a within `reach` of b's box can be near b, and only segments
+    # of b within `reach` of a's box can be nearer than `reach` to a point of a:
+    # the others keep an infinite distance (a near point's far neighbours stay
+    # farther than it, so the seeds are the same).
+    points = np.flatnonzero(np.all((pa >= lo_b - reach) & (pa <= hi_b + reach), axis=1))
+    if len(points) == 0:
+        return none, none
+    segs = np.all((seg_hi >= lo_a - reach) & (seg_lo <= hi_a + reach), axis=1)
+    if not segs.any():
+        return none, none
+    dist = np.full(len(pa), np.inf)
+    dist[points] = _nearest_on_segments(pa[points], s0[segs], s1[segs])
+    near = dist < reach
+    left = np.concatenate([[np.inf], dist[:-1]])
+    right = np.concatenate([dist[1:], [np.inf]])
+    seeds = np.flatnonzero(near & (dist <= left) & (dist <= right))
+    if len(seeds) == 0:
+        return none, none
+    nearest = np.argmin(
+        np.hypot(pb[None, :, 0] - pa[seeds, None, 0], pb[None, :, 1] - pa[seeds, None, 1]), axis=1
+    )
+    return ta[seeds], tb[nearest]
+
+
+def curve_meetings(
+    curves: Sequence[ParamCurve], pairs: Sequence[tuple[int, int]], scale: float
+) -> list[list[tuple[float, float]]]:
+    """Meeting points of many pairs of curves that are not circles, refined together.
+
+    A pair ``(i, j)``, ``i != j``, gives the meetings ``(s, t)`` of
+    ``curves[i](s) = curves[j](t)`` (seeded by the near local minima of the
+    distance between coarse polylines, see :func:`curve_curve_params`); a pair
+    ``(i, i)`` the self-crossings ``s < t`` of ``curves[i]`` (seeded by
+    crossing chords, see :func:`self_crossing_params`). Every start of every
+    pair is refined in one Levenberg-Marquardt loop (each pair stopping where
+    it would alone), its curves evaluated one family at a time
+    (:class:`~ftws.curves.CurveBatch`). Returns, per pair, its meetings.
+    """
+    out: list[list[tuple[float, float]]] = [[] for _ in pairs]
+    found: list[tuple[Array, Array]] = []
+    data: dict[int, tuple[Array, ...]] = {}
+    for i, j in pairs:
+        if i == j:
+            found.append(_self_seeds(curves[i], scale))
+            continue
+        for k in (i, j):
+            if k not in data:
+                data[k] = _polyline_data(curves[k], scale)
+        found.append(_pair_seeds(data[i], data[j], scale))
+    sizes = np.array([len(s0) for s0, _ in found], dtype=np.intp)
+    if sizes.sum() == 0:
+        return out
+    batch = CurveBatch(curves)
+    which = np.repeat(np.arange(len(pairs)), sizes)
+    ia = np.repeat(np.array([i for i, _ in pairs], dtype=np.intp), sizes)
+    ib = np.repeat(np.array([j for _, j in pairs], dtype=np.intp), sizes)
+    s0 = np.concatenate([f[0] for f in found])
+    t0 = np.concatenate([f[1] for f in found])
+    s_, t_ = _refine_meetings(batch, ia, ib, s0, t0, which)
+    n = len(s_)
+    both = batch.points(np.concatenate([s_, t_]), np.concatenate([ia, ib]))
+    gap = both[:n] - both[n:]
+    ok = np.hypot(gap[:, 0], gap[:, 1]) < MEETING_TOL * scale
+    self_pair = ia == ib
+    ok &= ~self_pair | (np.abs(s_ - t_) > SELF_PARAM_GAP)
+    for k, sv, tv, is_self in zip(
+        which[ok].tolist(), s_[ok].tolist(), t_[ok].tolist(), self_pair[ok].tolist()
+    ):
+        hits = out[k]
+        if is_self or not any(
+            abs(sv - s1) < MEETING_PARAM_TOL and abs(tv - t1) < MEETING_PARAM_TOL for s1, t1 in hits
+        ):
+            hits.append((sv, tv))
+    return out
+
+
+def _chord_pairs(p0: Array, p1: Array, eps: float) -> tuple[IntArray, IntArray]:
+    """Index pairs ``i < j - 1`` of chords ``p0 -> p1`` whose boxes (grown by ``eps``) overlap.
+
+    Every pair of non-adjacent chords that can cross, in the order of
+    ``np.triu_indices(m, 2)``, found block by block: only blocks of
+    CHORD_BLOCK chords whose boxes overlap are paired up, so a curve that
+    does not come back on itself costs O(m) pairs, not O(m**2).
+    """
+    m = len(p0)
+    lo = np.minimum(p0, p1) - eps
+    hi = np.maximum(p0, p1) + eps
+    size = CHORD_BLOCK
+    starts = np.arange(0, m, size)
+    blo = np.minimum.reduceat(lo, starts, axis=0)
+    bhi = np.maximum.reduceat(hi, starts, axis=0)
+    bi, bj = np.triu_indices(len(starts))
+    near = np.all((blo[bi] <= bhi[bj]) & (blo[bj] <= bhi[bi]), axis=1)
+    bi, bj = bi[near], bj[near]
+    oi, oj = np.divmod(np.arange(size * size), size)
+    i = (starts[bi][:, None] + oi[None]).ravel()
+    j = (starts[bj][:, None] + oj[None]).ravel()
+    keep = (j < m) & (j >= i + 2)
+    i, j = i[keep], j[keep]
+    keep = np.all((lo[i] <= hi[j]) & (lo[j] <= hi[i]), axis=1)
+    i, j = i[keep], j[keep]
+    order = np.lexsort((j, i))
+    return i[order], j[order]
+
+
+def self_crossing_params(a: ParamCurve, scale: float) -> list[float]:
+    """Parameters where a curve crosses itself (both of each pair).
+
+    Non-adjacent chords of a fine polyline that cross seed a refinement of
+    ``a(s) = a(t)``, ``s < t`` (see :func:`curve_meetings`).
+    """
+    hits = curve_meetings([a], [(0, 0)], scale)[0]
+    return [s for s, _ in hits] + [t for _, t in hits]
+
+
+def _self_seeds(a: ParamCurve, scale: float) -> tuple[Array, Array]:
+    """Starts ``(s, t)`` of the self-crossing refinement: crossing chords of a fine polyline."""
+    none = np.zeros(0)
+    ts, pts = _coarse(a, SELF_COARSE_ERROR * scale)
+    p0, p1 = pts[:-1], pts[1:]
+    m = len(p0)
+    if m < 3:
+        return none, none
+    d = p1 - p0
+    i, j = _chord_pairs(p0, p1, CHORD_BOX_SLACK * scale)
+    r, q = d[i], d[j]
+    w = p0[j] - p0[i]
+    den = r[:, 0] * q[:, 1] - r[:, 1] * q[:, 0]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u = (w[:, 0] * q[:, 1] - w[:, 1] * q[:, 0]) / den
+        v = (w[:, 0] * r[:, 1] - w[:, 1] * r[:, 0]) / den
+    hit = (den != 0) & (u >= 0) & (u <= 1) & (v >= 0) & (v <= 1)
+    if not hit.any():
+        return none, none
+    i, j, u, v = i[hit], j[hit], u[hit], v[hit]
+    return ts[i] + u * (ts[i + 1] - ts[i]), ts[j] + v * (ts[j + 1] - ts[j])
+
+
+def _coarse(curve: Curve, max_error: float) -> tuple[Array, Array]:
+    """Samples and points of a curve for the meeting search (cached on ParamCurves)."""
+    return curve.coarse(max_error)
+
+
+def _refine_meetings(
+    batch: CurveBatch,
+    ia: IntArray,
+    ib: IntArray,
+    s: Array,
+    t: Array,
+    group: IntArray,
+    iters: int = REFINE_MEETING_ITERS,
+) -> tuple[Array, Array]:
+    """Levenberg-Marquardt on ``a(s) - b(t) = 0`` for starts of many curve pairs at once.
+
+    Start ``k`` refines ``batch`` entries ``ia[k]`` and ``ib[k]`` (within both
+    ranges); ``group`` (non-decreasing) numbers the pairs. Each group has its
+    own extent and stops, as if refined alone, once every start of it has met
+    (gap ~ 1e-14 of the extent) or stalled far from a meeting. Converges
+    quadratically at a crossing and linearly at a tangency.
+    """
+    s, t = s.astype(float).copy(), t.astype(float).copy()
+    n = len(s)
+    lam = np.full(n, LM_DAMPING_START)
+    lo_s, hi_s = batch.t0[ia], batch.t1[ia]
+    lo_t, hi_t = batch.t0[ib], batch.t1[ib]
+    both = np.concatenate([ia, ib])
+    p, jac = batch.points_and_tangents(np.concatenate([s, t]), both)
+    pa, pb, ja, jb = p[:n], p[n:], jac[:n], -jac[n:]
+    # Each group's extent (as the ptp of its points over both curves).
+    heads = np.flatnonzero(np.concatenate([[True], group[1:] != group[:-1]]))
+    lo = np.minimum(np.minimum.reduceat(pa, heads, axis=0), np.minimum.reduceat(pb, heads, axis=0))
+    hi = np.maximum(np.maximum.reduceat(pa, heads, axis=0), np.maximum.reduceat(pb, heads, axis=0))
+    extent = ((hi - lo).max(axis=1) + 1.0) ** 2
+    scale2 = extent[np.searchsorted(heads, np.arange(n), side="right") - 1]
+    g = pa - pb
+    err = np.einsum("ij,ij->i", g, g)
+    history = [err]
+    live = np.arange(n)  # the starts of the groups still refining
+    for _ in range(iters):
+        lv = lam[live]
+        jal, jbl, gl = ja[live], jb[live], g[live]
+        a11 = np.einsum("ij,ij->i", jal, jal)
+        a22 = np.einsum("ij,ij->i", jbl, jbl)
+        a12 = np.einsum("ij,ij->i", jal, jbl)
+        r1 = np.einsum("ij,ij->i", jal, gl)
+        r2 = np.einsum("ij,ij->i", jbl, gl)
+        d11 = a11 + lv * (a11 + TINY)
+        d22 = a22 + lv * (a22 + TINY)
+        det = d11 * d22 - a12 * a12
+        det = np.where(np.abs(det) > 0, det, TINY)
+        ds = -(d22 * r1 - a12 * r2) / det
+        dt = -(d11 * r2 - a12 * r1) / det
+        ns = np.clip(s[live] + ds, lo_s[live], hi_s[live])
+        nt = np.clip(t[live] + dt, lo_t[live], hi_t[live])
+        # Points and tangents at the new parameters in one evaluation per family:
+        # the tangents serve the next step wherever the new point is accepted.
+        m = len(live)
+        p, jac = batch.points_and_tangents(
+            np.concatenate([ns, nt]), np.concatenate([ia[live], ib[live]])
+        )
+        ng = p[:m] - p[m:]
+        nerr = np.einsum("ij,ij->i", ng, ng)
+        better = nerr < err[live]
+        s[live] = np.where(better, ns, s[live])
+        t[live] = np.where(better, nt, t[live])
+        ja[live] = np.where(better[:, None], jac[:m], jal)
+        jb[live] = np.where(better[:, None], -jac[m:], jbl)
+        g[live] = np.where(better[:, None], ng, gl)
+        err = err.copy()
+        err[live] = np.where(better, nerr, err[live])
+        lam[live] = np.where(better, lv * 0.3, lv * 10.0)
+        # A start far from a meeting (gap above 1e-7 of the scale, 100 times what a
+        # meeting may keep) that gained less than 1e-4 of its squared gap in the last
+        # STALL_STEPS steps would need thousands more to meet: it has stalled
+        # (typically pinned at a curve's end beside the other curve).
+        history.append(err)
+        el, sl = err[live], scale2[live]
+        stalled = np.zeros(m, dtype=bool)
+        if len(history) > STALL_STEPS:
+            old = history[-1 - STALL_STEPS][live]
+            stalled = (el > STALL_GAP2 * sl) & (el > (1.0 - STALL_GAIN) * old)
+        # A group stops once every start of it has met (gap ~ 1e-14) or stalled.
+        finished = (el < REFINED_GAP2 * sl) | (lam[live] > LM_DAMPING_STALL) | stalled
+        gl_ = group[live]
+        starts = np.flatnonzero(np.concatenate([[True], gl_[1:] != gl_[:-1]]))
+        done = np.logical_and.reduceat(finished, starts)
+        if done.all():
+            break
+        if done.any():
+            live = live[np.repeat(~done, np.diff(np.append(starts, m)))]
+    return s, t
+
+
+def _roots_and_minima(
+    g: Callable[[Array, IntArray], Array],
+    brackets: Sequence[tuple[Array, Array, Array, Array, IntArray]],
+    lo_min: Array,
+    hi_min: Array,
+    idx_min: IntArray,
+    tol: float,
+) -> tuple[tuple[Array, IntArray] | None, tuple[Array, IntArray] | None]:
+    """Roots of ``g(t, idx)`` in sign-change brackets and its near-zero local minima, together.
+
+    The roots by Illinois false position (up to ROOT_ITERS steps, each bracket
+    frozen once it is narrower than ROOT_PARAM_TOL or hits a zero), the minima
+    of ``|g|`` by TOUCH_SEARCH_ITERS multi-section steps on ``[lo_min,
+    hi_min]`` (SECTIONS points each, keeping the two sub-intervals beside the
+    smallest: ``8**-12``, finer than 40 golden-section steps), kept where
+    ``|g| <= tol``. Every step evaluates ``g`` once for all brackets and
+    section points. Returns ``(t, idx)`` of the roots and of the minima kept,
+    None where there are none.
+    """
+    if brackets:
+        lo = np.concatenate([b[0] for b in brackets]).astype(float)
+        hi = np.concatenate([b[1] for b in brackets]).astype(float)
+        glo = np.concatenate([b[2] for b in brackets]).astype(float)
+        ghi = np.concatenate([b[3] for b in brackets]).astype(float)
+        ridx = np.concatenate([b[4] for b in brackets])
+    else:
+        lo = hi = glo = ghi = np.zeros(0)
+        ridx = np.zeros(0, dtype=np.intp)
+    n_r, n_m = len(lo), len(lo_min)
+    if n_r == 0 and n_m == 0:
+        return None, None
+    side = np.zeros(n_r, dtype=int)
+    done = np.zeros(n_r, dtype=bool)
+    mlo, mhi = lo_min.astype(float).copy(), hi_min.astype(float).copy()
+    frac = np.arange(1, SECTIONS + 1) / (SECTIONS + 1)
+    rows = np.arange(n_m)
+    for step in range(max(ROOT_ITERS, TOUCH_SEARCH_ITERS)):
+        # Each part stops once it is done: the roots when every bracket is frozen
+        # (or after ROOT_ITERS), the minima after TOUCH_SEARCH_ITERS (the state of
+        # a finished part never changes).
+        rooting = n_r > 0 and step < ROOT_ITERS and not done.all()
+        minimise = n_m > 0 and step < TOUCH_SEARCH_ITERS
+        if not rooting and not minimise:
+            break
+        parts_t: list[Array] = []
+        parts_i: list[IntArray] = []
+        if rooting:
+            den = ghi - glo
+            t = np.where(
+                den != 0, (lo * ghi - hi * glo) / np.where(den != 0, den, 1.0), 0.5 * (lo + hi)
+            )
+            t = np.clip(t, np.minimum(lo, hi), np.maximum(lo, hi))
+            parts_t.append(t)
+            parts_i.append(ridx)
+        if minimise:
+            xs = mlo[:, None] + frac[None, :] * (mhi - mlo)[:, None]
+            parts_t.append(xs.ravel())
+            parts_i.append(np.repeat(idx_min, SECTIONS))
+        gall = g(np.concatenate(parts_t), np.concatenate(parts_i))
+        if rooting:
+            gt = gall[:n_r]
+            same_lo = np.sign(gt) == np.sign(glo)
+            live = ~done
+            # Move the end on the side of the new point; halve the stale end's value (Illinois).
+            nlo = np.where(same_lo, t, lo)
+            nglo = np.where(same_lo, gt, glo)
+            nhi = np.where(same_lo, hi, t)
+            nghi = np.where(same_lo, ghi, gt)
+            nghi = np.where(same_lo & (side == 1), 0.5 * nghi, nghi)
+            nglo = np.where(~same_lo & (side == -1), 0.5 * nglo, nglo)
+            lo = np.where(live, nlo, lo)
+            hi = np.where(live, nhi, hi)
+            glo = np.where(live, nglo, glo)
+            ghi = np.where(live, nghi, ghi)
+            side = np.where(live, np.where(same_lo, 1, -1), side)
+            done |= (np.abs(hi - lo) < ROOT_PARAM_TOL) | (gt == 0)
+        if minimise:
+            # Keep the two sub-intervals beside the smallest |g| (8 times narrower).
+            gm = gall[n_r:] if rooting else gall
+            j = np.argmin(np.abs(gm.reshape(n_m, SECTIONS)), axis=1)
+            nlo = np.where(j > 0, xs[rows, np.maximum(j - 1, 0)], mlo)
+            mhi = np.where(j < SECTIONS - 1, xs[rows, np.minimum(j + 1, SECTIONS - 1)], mhi)
+            mlo = nlo
+    roots = None
+    if n_r:
+        roots = (np.where(np.abs(glo) < np.abs(ghi), lo, hi), ridx)
+    minima = None
+    if n_m:
+        best = 0.5 * (mlo + mhi)
+        near = np.abs(g(best, idx_min)) <= tol
+        minima = (best[near], idx_min[near])
+    return roots, minima
+
+
+def curve_arc_params(
+    curves: Sequence[ParamCurve], arcs: Sequence[Arc], scale: float
+) -> list[list[list[tuple[float, float]]]]:
+    """Meeting points of several curves that are not circles with each of several arcs.
+
+    ``g(s) = |a(s) - centre| - radius`` is exact, so crossings are its sign
+    changes (refined by false position) and tangencies its near-zero local
+    minima (refined by multi-section search); each is kept where it lies on
+    the arc. All curves and arcs are refined in one loop: the curves' coarse
+    samples are searched side by side (no bracket spans two curves), and
+    every refinement step evaluates each family of curves once for all its
+    brackets (:class:`~ftws.curves.CurveBatch`). Returns, per curve, the
+    meetings ``(t_curve, t_arc)`` with each arc.
+    """
+    out: list[list[list[tuple[float, float]]]] = [[[] for _ in arcs] for _ in curves]
+    if not arcs or not curves:
+        return out
+    batch = CurveBatch(curves)
+    coarse = [_coarse(c, ARC_COARSE_ERROR * scale) for c in curves]
+    ts = np.concatenate([c[0] for c in coarse])
+    pts = np.concatenate([c[1] for c in coarse])
+    owner = np.repeat(np.arange(len(curves)), [len(c[0]) for c in coarse])
+    pair = owner[:-1] == owner[1:]  # samples k and k + 1 lie on one curve
+    cen = np.array([arc.center for arc in arcs])
+    rad = np.array([arc.radius for arc in arcs])
+    vals = np.hypot(pts[:, None, 0] - cen[None, :, 0], pts[:, None, 1] - cen[None, :, 1]) - rad
+    on = MEETING_TOL * scale
+    n_arcs = len(arcs)
+
+    def g(t: Array, idx: IntArray) -> Array:
+        # idx = curve * n_arcs + arc: the signed distance of that curve to that circle.
+        arc = idx % n_arcs
+        p = batch.points(t, idx // n_arcs)
+        return np.hypot(p[:, 0] - cen[arc, 0], p[:, 1] - cen[arc, 1]) - rad[arc]
+
+    found_t: list[Array] = []
+    found_i: list[IntArray] = []
+    found_c: list[IntArray] = []
+    ki, ai = np.nonzero(np.abs(vals) <= on)
+    found_t.append(ts[ki])
+    found_i.append(ai)
+    found_c.append(owner[ki])
+    # Brackets of sign changes for the root finder: (lo, hi, g(lo), g(hi), arc index).
+    brackets: list[tuple[Array, Array, Array, Array, IntArray]] = []
+    ki, ai = np.nonzero((np.sign(vals[:-1]) * np.sign(vals[1:]) < 0) & pair[:, None])
+    if len(ki):
+        brackets.append(
+            (ts[ki], ts[ki + 1], vals[ki, ai], vals[ki + 1, ai], owner[ki] * n_arcs + ai)
+        )
+    # A sample on the circle (often the curve's end, where it meets the arc) hides
+    # a crossing between it and its neighbour: sample such intervals finer.
+    zero = np.abs(vals) <= on
+    ki, ai = np.nonzero((zero[:-1] ^ zero[1:]) & pair[:, None])
+    if len(ki):
+        frac = np.linspace(0.0, 1.0, ZERO_END_SAMPLES + 2)
+        tt = ts[ki, None] + frac[None] * (ts[ki + 1] - ts[ki])[:, None]
+        gv = g(tt.ravel(), np.repeat(owner[ki] * n_arcs + ai, len(frac))).reshape(tt.shape)
+        gv[:, 0], gv[:, -1] = vals[ki, ai], vals[ki + 1, ai]
+        live = np.abs(gv) > on
+        r, c = np.nonzero(live[:, :-1] & live[:, 1:] & (np.sign(gv[:, :-1]) != np.sign(gv[:, 1:])))
+        if len(r):
+            idx = owner[ki[r]] * n_arcs + ai[r]
+            brackets.append((tt[r, c], tt[r, c + 1], gv[r, c], gv[r, c + 1], idx))
+    # Near-zero local minima of |g| (tangencies) for the multi-section search.
+    absv = np.abs(vals)
+    gk = np.zeros(0, dtype=np.intp)
+    ga = np.zeros(0, dtype=np.intp)
+    if len(ts) > 2:
+        mid_ok = (
+            (absv[1:-1] <= absv[:-2])
+            & (absv[1:-1] <= absv[2:])
+            & (np.sign(vals[:-2]) == np.sign(vals[2:]))
+            & (absv[1:-1] < TOUCH_SEED_TOL * scale)
+            & (pair[:-1] & pair[1:])[:, None]
+        )
+        gk, ga = np.nonzero(mid_ok)
+        gk = gk + 1
+    roots, tangent = _roots_and_minima(
+        g, brackets, ts[gk - 1], ts[gk + 1], owner[gk] * n_arcs + ga, on
+    )
+    for found in (roots, tangent):
+        if found is not None:
+            found_t.append(found[0])
+            found_i.append(found[1] % n_arcs)
+            found_c.append(found[1] // n_arcs)
+    t_all = np.concatenate(found_t)
+    i_all = np.concatenate(found_i)
+    c_all = np.concatenate(found_c)
+    if len(t_all) == 0:
+        return out
+    p_all = batch.points(t_all, c_all)
+    for t, i, k, p in zip(t_all.tolist(), i_all.tolist(), c_all.tolist(), p_all.tolist()):
+        arc = arcs[i]
+        phi = math.atan2(p[1] - arc.center[1], p[0] - arc.center[0])
+        # A curve often ends on an arc's end or passes through it (a T-junction):
+        # accept angles a little past the ends, where rounding puts them.
+        if not _on_arc(arc, phi, JUNCTION_TOL):
+            continue
+        hits = out[k][i]
+        if any(abs(t - s0) < HIT_PARAM_TOL for s0, _ in hits):
+            continue
+        hits.append((t, _to_param(arc, phi)))
+    return out
+
+
+def intersection_params(a: Curve, b: Curve, scale: float) -> list[tuple[float, float]]:
+    """Parameters ``(ta, tb)`` at which curves ``a`` and ``b`` meet.
+
+    Arcs meet in closed form; a curve that is not a circle meets an arc at the
+    roots and near-zero minima of its exact signed distance to the circle,
+    and another such curve where their coarse polylines come close, refined
+    by least squares on both parameters.
+    """
+    if isinstance(a, Arc) and isinstance(b, Arc):
+        return [(_to_param(a, s), _to_param(b, t)) for s, t in _arc_arc_params(a, b, scale)]
+    if isinstance(a, ParamCurve) and isinstance(b, Arc):
+        return curve_arc_params([a], [b], scale)[0][0]
+    if isinstance(a, Arc) and isinstance(b, ParamCurve):
+        return [(t, s) for s, t in curve_arc_params([b], [a], scale)[0][0]]
+    assert isinstance(a, ParamCurve) and isinstance(b, ParamCurve)
+    return curve_curve_params(a, b, scale)
+
+
+def arc_meetings(
+    arcs: Sequence[Arc], scale: float, index: Sequence[int], cuts: list[list[float]]
+) -> dict[int, int]:
+    """Add every arc-arc meeting parameter to ``cuts`` (vectorised closed form).
+
+    Returns, for arcs lying on a common circle, a group label per curve index,
+    so that their shared pieces can be kept once.
+    """
+    n = len(arcs)
+    if n < 2:
+        return {}
+    cx = np.array([a.center[0] for a in arcs])
+    cy = np.array([a.center[1] for a in arcs])
+    r = np.array([a.radius for a in arcs])
+    phi0 = np.array([a.phi0 for a in arcs])
+    span = np.array([a.span for a in arcs])
+    i, j = np.triu_indices(n, 1)
+    dx, dy = cx[j] - cx[i], cy[j] - cy[i]
+    d = np.hypot(dx, dy)
+    near = TANGENT_TOL * scale
+    same = (d <= near) & (np.abs(r[i] - r[j]) <= near)
+    meet = (~same) & (d > near) & (d <= r[i] + r[j] + near) & (d >= np.abs(r[i] - r[j]) - near)
+    parent = list(range(n))
+
+    def root(k: int) -> int:
+        while parent[k] != k:
+            parent[k] = parent[parent[k]]
+            k = parent[k]
+        return k
+
+    same_i, same_j = i[same].tolist(), j[same].tolist()
+    for a, b in zip(same_i, same_j):
+        parent[root(a)] = root(b)
+    groups = {index[k]: root(k) for k in set(same_i) | set(same_j)}
+    for a, b in zip(same_i, same_j):
+        for ta, tb in _arc_arc_params(arcs[a], arcs[b], scale):
+            cuts[index[a]].append(_to_param(arcs[a], ta))
+            cuts[index[b]].append(_to_param(arcs[b], tb))
+    i, j, dx, dy, d = i[meet], j[meet], dx[meet], dy[meet], d[meet]
+    if len(i) == 0:
+        return groups
+    along = (d * d + r[i] ** 2 - r[j] ** 2) / (2 * d)
+    h = np.sqrt(np.maximum(r[i] ** 2 - along**2, 0.0))
+    h = np.where(h <= near, 0.0, h)
+    ux, uy = dx / d, dy / d
+    for sign in (1.0, -1.0):
+        keep = np.ones(len(i), dtype=bool) if sign > 0 else h > 0
+        px = cx[i] + along * ux - sign * h * uy
+        py = cy[i] + along * uy + sign * h * ux
+        pa = arc_param(np.arctan2(py - cy[i], px - cx[i]), phi0[i], span[i])
+        pb = arc_param(np.arctan2(py - cy[j], px - cx[j]), phi0[j], span[j])
+        keep &= np.isfinite(pa) & np.isfinite(pb)
+        for a, b, sa, sb in zip(
+            i[keep].tolist(), j[keep].tolist(), pa[keep].tolist(), pb[keep].tolist()
+        ):
+            cuts[index[a]].append(sa)
+            cuts[index[b]].append(sb)
+    return groups
+
+
+def arc_param(phi: Array, phi0: Array | float, span: Array | float) -> Array:
+    """Arc parameters of angles ``phi`` (NaN where the angle is off the arc), vectorised."""
+    u = np.mod(phi - phi0, TWO_PI)
+    before = u >= TWO_PI - ANGLE_TOL  # just before the start: the start itself
+    u = np.where(before, 0.0, u)
+    on = u <= span + ANGLE_TOL
+    return np.where(on, phi0 + np.minimum(u, span), np.nan)

@@ -117,6 +117,22 @@ def test_coincident_arcs_share_their_cuts_and_pieces() -> None:
     assert sum(p.tb - p.ta for p in pieces) == pytest.approx(3 * math.pi / 2, abs=1e-12)
 
 
+def test_arc_ending_tangentially_on_an_arc_cuts_it_at_that_end() -> None:
+    """An arc that starts on the unit circle nearly tangent to it (1e-8 rad apart).
+
+    Their closed-form meeting is ill-conditioned there (1.2e-8 off along the
+    curves without the junction cut); the start itself is exact, so the
+    circle must be cut at it, within rounding.
+    """
+    a = circle(0, 0, 1, -0.5, 1.0)
+    beta = 0.1 + 1e-8
+    start = a.point(0.1)
+    centre = start - 0.75 * np.array([math.cos(beta), math.sin(beta)])
+    b = Arc.from_circle(centre, 0.75, beta, 0.5)
+    ends = [a.point(p.tb) for p in split_into_pieces([a, b], SCALE) if p.curve is a]
+    assert min(math.dist(e, b.point(b.t0)) for e in ends) <= EXACT
+
+
 # -- arc / curve ---------------------------------------------------------------------------
 
 

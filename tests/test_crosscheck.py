@@ -117,6 +117,19 @@ REGRESSIONS = {
         physical=(None, None, None),
         failures=(1, 2, 3),
     ),
+    # A2, A3 1 degree wide: a face arc ends on its own nJ3 = 0 circle tangentially,
+    # the closed-form meeting 2e-8 off its end; the path from there to the corner
+    # was counted twice (once on each curve): W0 4.46e-4, not 4.77e-4
+    "tangent junction": Robot(
+        links=(0.5558599285264205, 0.5, 0.25),
+        artificial=(
+            JointLimits(-2.801558702147257, 0.9010416515546186),
+            JointLimits(-0.0087266462607728, 0.00872664625912783),
+            JointLimits(0.008538519934432925, 0.025991812454549856),
+        ),
+        physical=(JointLimits(-2.80155870214731, 2.812472115327958), None, None),
+        failures=(1, 2, 3),
+    ),
 }
 
 

@@ -483,6 +483,7 @@ def split_into_pieces(curves: Sequence[Curve], scale: float) -> list[Piece]:
     arc_idx = [k for k, c in enumerate(curves) if isinstance(c, Arc)]
     arcs = [c for c in curves if isinstance(c, Arc)]
     coincident = _arc_meetings(arcs, scale, arc_idx, cuts)
+    _arc_end_junctions(arcs, scale, arc_idx, cuts)
     for a in range(n):
         ca = curves[a]
         if not isinstance(ca, ParamCurve):
@@ -589,6 +590,44 @@ def _arc_meetings(
             cuts[index[a]].append(float(sa))
             cuts[index[b]].append(float(sb))
     return groups
+
+
+def _arc_end_junctions(
+    arcs: Sequence[Arc], scale: float, index: Sequence[int], cuts: list[list[float]]
+) -> None:
+    """Cut every arc where another arc ends on it (a T-junction), at that end's exact angle.
+
+    An arc that starts or ends on another one usually crosses it there, and
+    the closed-form meeting finds the point. Where the two are tangent at the
+    junction (a face arc touching the circle of its own ``nJ = 0`` point: W0 of
+    a nearly straight arm) that meeting is ill-conditioned, off by 1e-8 along
+    the curves, and the arc through the junction is cut elsewhere than the
+    arcs that end there: their pieces, which trace one path, then no longer
+    match as duplicates and the path is counted twice. The end itself is
+    exact, so it is added as a cut of the arc it lies on.
+    """
+    n = len(arcs)
+    if n < 2:
+        return
+    cx = np.array([a.center[0] for a in arcs])
+    cy = np.array([a.center[1] for a in arcs])
+    r = np.array([a.radius for a in arcs])
+    phi0 = np.array([a.phi0 for a in arcs])
+    span = np.array([a.span for a in arcs])
+    ends = np.concatenate([phi0, phi0 + span])
+    ex = np.concatenate([cx, cx]) + np.concatenate([r, r]) * np.cos(ends)
+    ey = np.concatenate([cy, cy]) + np.concatenate([r, r]) * np.sin(ends)
+    owner = np.concatenate([np.arange(n), np.arange(n)])
+    dx, dy = ex[None, :] - cx[:, None], ey[None, :] - cy[:, None]
+    on = np.abs(np.hypot(dx, dy) - r[:, None]) <= MEETING_TOL * scale
+    on &= owner[None, :] != np.arange(n)[:, None]
+    k, e = np.nonzero(on)
+    if len(k) == 0:
+        return
+    param = _arc_param(np.arctan2(dy[k, e], dx[k, e]), phi0[k], span[k])
+    for a, t in zip(k.tolist(), param.tolist()):
+        if math.isfinite(t):
+            cuts[index[a]].append(t)
 
 
 def _arc_param(phi: Array, phi0: Array, span: Array) -> Array:

@@ -19,6 +19,9 @@ PAPER = dict(links=(1.0, 2.0, 1.0), artificial=[(-11, 11), (-100, 100), (-150, 1
 REF_SAMPLES = 513
 # Grid of points per axis in the cross-checks (over [-1.05, 1.05] * reach).
 REF_GRID = 32
+# A point where the engine and the reference disagree is judged again by the
+# reference with this many times finer lock angles (see crosscheck).
+RECHECK_FACTOR = 64
 
 
 def sampling_tolerance(robot: Robot, samples: int = REF_SAMPLES) -> float:
@@ -86,7 +89,19 @@ def crosscheck(robot: Robot, n: int = REF_GRID, samples: int = REF_SAMPLES) -> d
         far = dist > band + 2 * ws.max_error
         exact = ws.contains(name, pts)
         geom = shapely.contains_xy(ws.geometry(name), pts[:, 0], pts[:, 1])
-        n_ref = int(np.sum((exact != ref[name]) & far))
+        suspect = np.flatnonzero((exact != ref[name]) & far)
+        if len(suspect):
+            # Sampling can also miss a set of failing lock angles narrower than h
+            # far from every boundary: where a healthy 2R's unreachable lens is
+            # thin in angle everywhere (both elbows of W1's 2R a hair inside a
+            # 75-degree gap of B2: every point of a band 0.5 deep fails for only
+            # 0.13-0.6 degrees of A1). Points the reference misjudges only for
+            # want of samples change their verdict at finer ones; a real engine
+            # error does not, so only the disagreements that remain count.
+            finer = RECHECK_FACTOR * (samples - 1) + 1
+            again = reference_contains(robot, pts[suspect], finer)[name]
+            suspect = suspect[exact[suspect] != again]
+        n_ref = len(suspect)
         n_geom = int(np.sum((geom != exact) & (dist > 2 * ws.max_error + 1e-9)))
         # Counting grid points estimates the area to within (perimeter x cell);
         # sampling misjudges at most a band of width `band` along the boundary.

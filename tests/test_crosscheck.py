@@ -117,6 +117,15 @@ REGRESSIONS = {
         physical=(None, None, None),
         failures=(1, 2, 3),
     ),
+    # W1's failing lock angles a window of 0.13-0.6 degrees across a band 0.5 deep
+    # (far from any boundary): the 513-angle reference stepped over one (the engine
+    # was right; the cross-check now asks a 64x finer reference at disagreements)
+    "narrow failing window": Robot.from_degrees(
+        [1, 1.01953125, 0.62109375],
+        [(-36.5, 36.5), (-6.375, 278.375), (0, 360)],
+        [None, (-6.375, 278.375), None],
+        failures=(),
+    ),
     # A2, A3 1 degree wide: a face arc ends on its own nJ3 = 0 circle tangentially,
     # the closed-form meeting 2e-8 off its end; the path from there to the corner
     # was counted twice (once on each curve): W0 4.46e-4, not 4.77e-4

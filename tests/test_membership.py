@@ -88,6 +88,39 @@ def test_every_versus_some_lock_angle() -> None:
     assert in_wi(robot, 1, [[1.5, 0.0], [0.99, 0.0], [0.0, 0.0]]).tolist() == [False, True, True]
 
 
+def test_a_narrow_window_of_failing_lock_angles_far_from_the_boundary() -> None:
+    """W1 of a hypothesis robot: a point 0.58 from W1's boundary fails for 0.14 deg of A1.
+
+    Joint 1 locks at theta; joint 3 turns freely, joint 2 within B2 =
+    [-6.375, 278.375] deg, a gap (-81.625, -6.375) deg. The healthy 2R's two
+    elbow solutions differ by nearly the gap's width, so both fall in it only
+    for a narrow window of theta, here around 16.9 deg (derived by hand below).
+    The brute force's 513 lock angles (0.1426 deg apart) step over it.
+    """
+    robot = Robot.from_degrees(
+        [1, 1.01953125, 0.62109375],
+        [(-36.5, 36.5), (-6.375, 278.375), (0, 360)],
+        [None, (-6.375, 278.375), None],
+        failures=(),
+    )
+    point = np.array([1.69936996, -0.08944052])
+    l1, l2, l3 = robot.links
+    theta = math.radians(16.9)
+    rel = point - l1 * np.array([math.cos(theta), math.sin(theta)])
+    cos3 = (rel @ rel - l2 * l2 - l3 * l3) / (2 * l2 * l3)
+    for q3 in (math.acos(cos3), -math.acos(cos3)):
+        q2 = (
+            math.atan2(rel[1], rel[0])
+            - theta
+            - math.atan2(l3 * math.sin(q3), l2 + l3 * math.cos(q3))
+        )
+        assert -81.625 < math.degrees(q2) < -6.375  # in B2's gap: this elbow is not allowed
+    assert not in_wi(robot, 1, point[None])[0]
+    spans, _ = lock_angle_report(robot, "W1", point)
+    ((lo, hi),) = [(a, b) for a, b, ok in spans if not ok]
+    assert lo < theta < hi and math.degrees(hi - lo) < 73.0 / 512
+
+
 def test_lock_range_of_one_angle_is_that_angle() -> None:
     """A_i of a single angle: W_i is what the arm reaches with joint i locked there."""
     robot = Robot.from_degrees(PAPER["links"], [(-11, 11), (-100, 100), (40, 40)])

@@ -17,9 +17,13 @@ form a 2R arm solved in closed form (both elbow branches), and
 
 Sampling makes it approximate near boundaries: a point can be misjudged only
 if the set of lock angles that decides it is narrower than the sample
-spacing ``h = span / (samples - 1)``, which confines errors to a band of
-width about ``reach * h`` around the true boundary. It is slow on purpose:
-it is what the exact engine is checked and timed against.
+spacing ``h = span / (samples - 1)``, which mostly confines errors to a band
+of width about ``reach * h`` around the true boundary. Not always: where the
+set of points a 2R misses at one lock angle is thin in angle everywhere, a
+window of failing lock angles narrower than ``h`` can span a wide band (W1
+with both elbows a hair inside a gap of B2), so a disagreement far from any
+boundary is judged again with finer samples. It is slow on purpose: it is
+what the exact engine is checked and timed against.
 """
 
 from __future__ import annotations

@@ -10,8 +10,12 @@ from hypothesis import strategies as st
 
 import ftws
 from ftws.reference import reference_contains
-from ftws.regions import boundary_is_closed, polygons_from_boundary
+from ftws.regions import (
+    boundary_is_closed,
+    polygons_from_boundary,
+)
 from ftws.robot import Robot
+from ftws.tolerances import AREA_ROUNDING
 
 PAPER = dict(links=(1.0, 2.0, 1.0), artificial=[(-11, 11), (-100, 100), (-150, 150)])
 
@@ -144,6 +148,18 @@ def crosscheck(robot: Robot, n: int = REF_GRID, samples: int = REF_SAMPLES) -> d
                 )
         if msgs:
             problems[name] = "; ".join(msgs)
+    # WF lies in each of its parts, and is W0 itself when no joint may fail.
+    wf_msgs = []
+    for part in region_parts(robot, "WF"):
+        slack = AREA_ROUNDING * robot.reach**2
+        if not (ws.regions["WF"].exact_area and ws.regions[part].exact_area):
+            slack += boundary_lines(ws, [part]).length * ws.regions[part].max_error
+        if ws.area("WF") > ws.area(part) + slack:
+            wf_msgs.append(f"area {ws.area('WF'):.12g} exceeds {part}'s {ws.area(part):.12g}")
+    if not robot.failures and ws.area("WF") != ws.area("W0"):
+        wf_msgs.append(f"F is empty but WF's area {ws.area('WF'):.12g} is not W0's")
+    if wf_msgs:
+        problems["WF"] = "; ".join([problems["WF"], *wf_msgs] if "WF" in problems else wf_msgs)
     return problems
 
 

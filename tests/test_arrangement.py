@@ -133,6 +133,20 @@ def test_arc_ending_tangentially_on_an_arc_cuts_it_at_that_end() -> None:
     assert min(math.dist(e, b.point(b.t0)) for e in ends) <= EXACT
 
 
+def test_adjacent_tiny_arcs_of_one_circle_stay_two_pieces() -> None:
+    """WF rebuilt from W0's pieces: two pieces of one circle, 3.7e-8 and 6e-8 rad, side by side.
+
+    Their middles and spans differ by less than SAME_PIECE_ANGLE (1e-7), yet
+    they are different pieces (they differ by a whole span): both must stay,
+    or WF loses a piece of W0's boundary.
+    """
+    t0, t1, t2 = -2.564538771494085, -2.5645387349938424, -2.5645386753891986
+    a = circle(-0.9, 0.4, 1.5, t0, t1 - t0)
+    b = circle(-0.9, 0.4, 1.5, t1, t2 - t1)
+    pieces = split_into_pieces([a, b], SCALE)
+    assert sorted((p.ta, p.tb) for p in pieces) == [(t0, pytest.approx(t1)), (t1, t2)]
+
+
 # -- arc / curve ---------------------------------------------------------------------------
 
 

@@ -139,6 +139,12 @@ REGRESSIONS = {
         physical=(JointLimits(-2.80155870214731, 2.812472115327958), None, None),
         failures=(1, 2, 3),
     ),
+    # F = {}: WF rebuilt from W0's pieces lost one 6e-8 rad long (two pieces of a
+    # circle side by side were taken for one); W0 itself was 3.6e-8 too big before
+    # the junction cuts ("tangent junction")
+    "WF of no failures": Robot.from_degrees(
+        [1.6640625, 2, 1], [(-39, 39), (-181, -179), (-5, 5)], None, []
+    ),
 }
 
 

@@ -31,7 +31,8 @@ def test_wf_is_w0_and_every_wi_of_the_failure_set(failures: tuple[int, ...]) -> 
     slack = sum(shapely.length(g) for g in parts) * ws.max_error
     assert abs(meet.area - ws.area("WF")) <= slack
     if not failures:  # WF = W0 exactly: the same boundary, the same exact area
-        assert ws.area("WF") == pytest.approx(ws.area("W0"), rel=1e-12)
+        assert ws.area("WF") == ws.area("W0")
+        assert shapely.equals(ws.geometry("WF"), ws.geometry("W0"))
 
 
 def test_same_inputs_give_the_same_region_and_key() -> None:

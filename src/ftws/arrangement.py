@@ -49,6 +49,7 @@ from .tolerances import (
     ROOT_ITERS,
     ROOT_PARAM_TOL,
     SAME_PIECE_ANGLE,
+    SAME_PIECE_FRACTION,
     SELF_COARSE_ERROR,
     SELF_PARAM_GAP,
     TANGENT_TOL,
@@ -644,8 +645,15 @@ def _same_arc_piece(
     b: tuple[float, float, float, float, float],
     same_circle: float,
 ) -> bool:
-    """Whether two arc pieces (centre, radius, mid angle, span) are one piece of one circle."""
+    """Whether two arc pieces (centre, radius, mid angle, span) are one piece of one circle.
+
+    Their middles and spans must agree within ``SAME_PIECE_ANGLE`` and within a
+    fraction of the shorter span: two pieces side by side differ by a whole
+    span, which for pieces shorter than the angle (a 6e-8 rad piece next to a
+    4e-8 one, WF rebuilt from W0's pieces) is below it.
+    """
     if any(abs(a[k] - b[k]) > same_circle for k in range(3)):
         return False
+    tol = min(SAME_PIECE_ANGLE, SAME_PIECE_FRACTION * min(a[4], b[4]))
     dmid = abs((a[3] - b[3] + math.pi) % TWO_PI - math.pi)
-    return dmid < SAME_PIECE_ANGLE and abs(a[4] - b[4]) < SAME_PIECE_ANGLE
+    return dmid < tol and abs(a[4] - b[4]) < tol

@@ -81,6 +81,7 @@ __all__ = [
     "LM_DAMPING_STALL",
     "TINY",
     "EPS_FRACTION",
+    "SAME_PIECE_FRACTION",
     "COS_SLACK",
     "NULL_SINGULAR_TOL",
     "MIN_STEP_FRACTION",
@@ -239,6 +240,8 @@ LM_DAMPING_STALL = 1e4
 TINY = 1e-300
 #: The side-test offset never exceeds this fraction of the distance to the nearest other curve.
 EPS_FRACTION = 0.25
+#: Two pieces of one circle are one piece only if they agree within this fraction of the shorter.
+SAME_PIECE_FRACTION = 0.25
 #: A cosine this far beyond +-1 (rounding) still gives the double root.
 COS_SLACK = 1e-12
 #: Default ``singular_tol`` of the null-vector trace: ``|nJ| < tol * reach**2`` is singular.

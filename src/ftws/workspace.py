@@ -6,7 +6,7 @@ import threading
 import warnings
 from collections import OrderedDict
 from collections.abc import Callable, Hashable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -485,6 +485,11 @@ def compute_robot(robot: Robot, *, resolution: float | None = None) -> Workspace
                 ]
             else:
                 curves += list(region.candidates)
+        if len(parts) == 1:
+            # No joint may fail: WF is W0 by definition, not a rebuild of it (which
+            # can only add rounding, or lose a piece).
+            w0 = regions[PRE_FAILURE]
+            return replace(w0, name=FAILURE_TOLERANT, candidates=tuple(curves), key=wf_key)
         return build_region(FAILURE_TOLERANT, curves, member_wf, scale, max_error, key=wf_key)
 
     wf_key = region_key(robot, FAILURE_TOLERANT, max_error)

@@ -13,6 +13,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import ftws
+from ftws.curves import Arc
+from ftws.regions import build_region
 from ftws.robot import Robot
 
 from ._helpers import PAPER, boundary_lines
@@ -189,3 +191,32 @@ def test_import_does_not_load_viser() -> None:
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"
+
+
+@pytest.mark.parametrize("turn", [0.26, 0.52, 0.79])
+def test_a_thin_crescent_keeps_its_face(turn: float) -> None:
+    """Inside the unit circle, outside a unit circle 3 chord errors away: a crescent.
+
+    Its face is 3 chord errors thick at most, and ``point_on_surface`` lands 0.9
+    of one from the chords, outside the exact crescent (the inner circle's
+    chords cut into its disc): the face must still be kept, labelled at a point
+    farther from its edges than the chord error.
+    """
+    error = 1e-3
+    d = 3 * error
+    inner = (d * math.sin(turn), -d * math.cos(turn))
+    circles = [Arc.from_circle(c, 1.0, 0.0, 2 * math.pi) for c in ((0.0, 0.0), inner)]
+
+    def crescent(p: np.ndarray) -> np.ndarray:
+        return (np.hypot(p[:, 0], p[:, 1]) <= 1) & (
+            np.hypot(p[:, 0] - inner[0], p[:, 1] - inner[1]) >= 1
+        )
+
+    region = build_region("crescent", circles, crescent, 1.0, error)
+    # pi minus the lens of two unit circles d apart, in closed form
+    exact = math.pi - (2 * math.acos(d / 2) - d / 2 * math.sqrt(4 - d * d))
+    assert region.area == pytest.approx(exact, rel=1e-12)
+    # The polygon's chords lie within the error of both circles: its area is within
+    # the perimeter (4 pi) times the error, and half the crescent at the very least.
+    assert abs(region.geometry.area - exact) <= 4 * math.pi * error
+    assert region.geometry.area > exact / 2

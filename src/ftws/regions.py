@@ -45,13 +45,14 @@ from .tolerances import (
     EPS_FRACTION,
     EPS_MAX,
     EPS_MIN,
+    FACE_CLEARANCE,
     REFINE_STEPS,
     SIDE_POLYLINE_ERROR,
     SNAP_TOL,
     TANGENT_TOL,
 )
 
-__all__ = ["BoundaryPiece", "Region", "build_region", "restrict_curve"]
+__all__ = ["BoundaryPiece", "Region", "build_region", "interior_points", "restrict_curve"]
 
 Array = npt.NDArray[np.float64]
 Membership = Callable[[Array], npt.NDArray[np.bool_]]
@@ -374,12 +375,50 @@ def polygons_from_boundary(
     faces = faces[shapely.area(faces) > 0]
     if len(faces) == 0:
         return shapely.Polygon(), length
-    reps = shapely.get_coordinates(shapely.point_on_surface(faces))
-    keep = membership(reps)
+    keep = membership(interior_points(faces, max_error))
     if not keep.any():
         return shapely.Polygon(), length
     merged = shapely.unary_union(faces[keep])
     return shapely.normalize(merged), length
+
+
+def interior_points(faces: npt.NDArray[np.object_], max_error: float) -> Array:
+    """One point inside each polygon face, farther than the chord error from its edges if it can be.
+
+    A face's edges are polylines within ``max_error`` of exact curves, so a
+    point farther than that from them lies on the same side of every exact
+    curve as the face: the exact test there labels the whole face.
+    ``point_on_surface`` is cheap but can land next to an edge of a thin,
+    curved face (a crescent 3 chord errors thick: 0.9 of one from its chords,
+    outside the exact region, and the face was dropped); where it lands closer
+    than ``FACE_CLEARANCE`` chord errors, the point farthest from the edges
+    (the centre of the largest inscribed circle) is taken when it is farther.
+
+    Parameters
+    ----------
+    faces : ndarray of shapely Polygons, shape (N,)
+    max_error : float
+        Largest distance of the faces' edges from the exact curves.
+
+    Returns
+    -------
+    ndarray, shape (N, 2)
+
+    Examples
+    --------
+    >>> thin = shapely.box(0.0, 0.0, 10.0, 0.01)
+    >>> interior_points(np.array([thin]), 1e-3).round(6).tolist()
+    [[5.0, 0.005]]
+    """
+    points = shapely.point_on_surface(faces)
+    clearance = shapely.distance(points, shapely.boundary(faces))
+    close = np.flatnonzero(clearance < FACE_CLEARANCE * max_error)
+    if len(close):
+        circles = shapely.maximum_inscribed_circle(faces[close])
+        centres = shapely.get_point(circles, 0)
+        better = shapely.length(circles) > clearance[close]
+        points[close[better]] = centres[better]
+    return shapely.get_coordinates(points)
 
 
 def count_components(geometry: shapely.Geometry) -> int:

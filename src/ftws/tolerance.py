@@ -45,8 +45,8 @@ from . import validation
 from .membership import in_w0, in_wi
 from .names import JOINTS, N_JOINTS, POST_FAILURE, PRE_FAILURE, post_failure_region
 from .probabilities import check_failure_probability, failure_weights, probability_from_rates
-from .regions import Region, build_region, restrict_curve
-from .tolerances import CELL_AREA_ROUNDING, FACE_CLEARANCE
+from .regions import Region, build_region, interior_points, restrict_curve
+from .tolerances import CELL_AREA_ROUNDING
 
 if TYPE_CHECKING:
     from .boundaries import Curve
@@ -502,27 +502,6 @@ def _subsets(joints: Sequence[int]) -> list[Joints]:
     return [frozenset(c) for r in range(len(joints) + 1) for c in itertools.combinations(joints, r)]
 
 
-def _interior_points(faces: npt.NDArray[np.object_], max_error: float) -> Array:
-    """One point inside each face, farther than the chord error from its edges where it can be.
-
-    A face's edges are within ``max_error`` of the exact boundaries, so a point
-    farther than that from them lies in the face's exact cell. ``point_on_surface``
-    is cheap but can land next to an edge of a thin, curved face (a point
-    7e-5 from W0's chords, outside the exact W0, once emptied a whole cell):
-    there the point farthest from the edges (the centre of the largest
-    inscribed circle) is taken instead.
-    """
-    points = shapely.point_on_surface(faces)
-    clearance = shapely.distance(points, shapely.boundary(faces))
-    close = np.flatnonzero(clearance < FACE_CLEARANCE * max_error)
-    if len(close):
-        circles = shapely.maximum_inscribed_circle(faces[close])
-        centres = shapely.get_point(circles, 0)
-        better = shapely.length(circles) > clearance[close]
-        points[close[better]] = centres[better]
-    return shapely.get_coordinates(points)
-
-
 def _cell_polygons(ws: Workspace) -> dict[Joints, shapely.Geometry]:
     """Faces of the arrangement of the parts' polygon boundaries, merged by their survival set."""
     names = [PRE_FAILURE] + [POST_FAILURE[j - 1] for j in ws.robot.failures]
@@ -544,7 +523,7 @@ def _cell_polygons(ws: Workspace) -> dict[Joints, shapely.Geometry]:
     faces = faces[shapely.area(faces) > 0]
     if len(faces) == 0:
         return {}
-    reps = _interior_points(faces, ws.max_error)
+    reps = interior_points(faces, ws.max_error)
     in_w0_mask = ws.contains(PRE_FAILURE, reps)
     code = (_tolerated(ws, reps) * (1 << np.arange(N_JOINTS))).sum(axis=1)
     out: dict[Joints, shapely.Geometry] = {}

@@ -262,7 +262,7 @@ STEP_SLACK = 1e-9
 ROOT_COS_SLACK = 1e-9
 #: A tangency counts as on a path's segment within this fraction of the segment.
 ON_SEGMENT_SLACK = 1e-9
-#: A tolerance-map face's interior point must lie this many chord errors from its edges.
+#: A polygon face is labelled at a point this many chord errors from its edges where it can be.
 FACE_CLEARANCE = 4.0
 
 # -- degrees, at the input edge ---------------------------------------------------------------

@@ -9,13 +9,17 @@ import shapely
 from hypothesis import strategies as st
 
 import ftws
+from ftws.arrangement import Arc, restrict_curve
 from ftws.reference import reference_contains
 from ftws.regions import (
+    Membership,
+    Region,
     boundary_is_closed,
+    build_region,
     polygons_from_boundary,
 )
 from ftws.robot import Robot
-from ftws.tolerances import AREA_ROUNDING
+from ftws.tolerances import AREA_ROUNDING, GREEN_CHORD_ERROR
 
 PAPER = dict(links=(1.0, 2.0, 1.0), artificial=[(-11, 11), (-100, 100), (-150, 150)])
 
@@ -146,6 +150,21 @@ def crosscheck(robot: Robot, n: int = REF_GRID, samples: int = REF_SAMPLES) -> d
                     f"area {ws.area(name):.9g} vs a 100x finer polygon {poly.area:.9g} "
                     f"(tol {length * fine:.3g})"
                 )
+            # Rebuilt from its own true pieces (as WF is from its parts' pieces), a
+            # region must keep its area: a piece lost or doubled in the re-split
+            # shows here (WF of F = {} once lost a 6e-8 rad piece of W0's).
+            again = _rebuilt_area(region, lambda xy, n=name: ws.contains(n, xy), robot.reach)
+            curved = [bp for bp in region.boundary if not isinstance(bp.curve, Arc)]
+            # (Green's chords along a curve that is not a circle are within
+            # GREEN_CHORD_ERROR * reach * its length; arcs are exact to rounding.)
+            slack = AREA_ROUNDING * robot.reach**2 + GREEN_CHORD_ERROR * robot.reach * sum(
+                shapely.LineString(bp.polyline(region.max_error)).length for bp in curved
+            )
+            if abs(again - ws.area(name)) > slack:
+                msgs.append(
+                    f"area {ws.area(name):.12g} vs rebuilt from its pieces {again:.12g} "
+                    f"(tol {slack:.3g})"
+                )
         if msgs:
             problems[name] = "; ".join(msgs)
     # WF lies in each of its parts, and is W0 itself when no joint may fail.
@@ -161,6 +180,11 @@ def crosscheck(robot: Robot, n: int = REF_GRID, samples: int = REF_SAMPLES) -> d
     if wf_msgs:
         problems["WF"] = "; ".join([problems["WF"], *wf_msgs] if "WF" in problems else wf_msgs)
     return problems
+
+
+def _rebuilt_area(region: Region, membership: Membership, scale: float) -> float:
+    curves = [restrict_curve(bp.curve, bp.piece.ta, bp.piece.tb) for bp in region.boundary]
+    return build_region(region.name, curves, membership, scale, region.max_error).area
 
 
 def _interval(

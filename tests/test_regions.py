@@ -220,3 +220,21 @@ def test_a_thin_crescent_keeps_its_face(turn: float) -> None:
     # the perimeter (4 pi) times the error, and half the crescent at the very least.
     assert abs(region.geometry.area - exact) <= 4 * math.pi * error
     assert region.geometry.area > exact / 2
+
+
+def test_a_gap_in_the_boundary_does_not_move_the_area_with_the_origin() -> None:
+    """A unit disc about (3, 0) whose lower arc stops 1e-8 rad short of the upper one's start.
+
+    Green's theorem needs closed loops: left open, the 1e-8 gap at (4, 0) would
+    drop its wedge from the origin, 2e-8 (|x| g / 2). The loop is closed by the
+    segment across the gap, whose own area is of order g**3.
+    """
+    upper = Arc.from_circle((3.0, 0.0), 1.0, 0.0, math.pi)
+    lower = Arc.from_circle((3.0, 0.0), 1.0, math.pi, math.pi - 1e-8)
+
+    def disc(p: np.ndarray) -> np.ndarray:
+        return np.hypot(p[:, 0] - 3.0, p[:, 1]) <= 1.0
+
+    region = build_region("disc", [upper, lower], disc, scale=4.0, max_error=1e-4)
+    assert region.exact_area
+    assert region.area == pytest.approx(math.pi, abs=1e-14)

@@ -31,6 +31,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 import numpy.typing as npt
 import shapely
+from scipy.optimize import linear_sum_assignment
 from scipy.spatial import cKDTree
 
 from .angles import interval_offset
@@ -262,8 +263,6 @@ def _without_duplicates(boundary: list[BoundaryPiece], tol: float) -> list[Bound
     back = path[:, ::-1].reshape(len(boundary), 6)
     same = _close_pairs(fwd, fwd, tol)
     reverse = _close_pairs(fwd, back, tol)
-    if not same and not reverse:
-        return boundary
     drop: set[int] = set()
     for i, j in same:
         if i < j and i not in drop:
@@ -505,26 +504,62 @@ def build_region(
 
 
 def boundary_is_closed(boundary: Sequence[BoundaryPiece], tol: float) -> bool:
-    """Whether the oriented pieces form closed loops: every end meets a start within ``tol``.
+    """Whether the oriented pieces form closed loops: each end meets its own start within ``tol``.
 
     Green's theorem gives the area only over closed loops; a piece missing
     from the boundary (a meeting point the splitter missed, a misjudged piece)
-    leaves an end with no start, which the polygon check alone can miss when
-    the piece is short.
+    leaves an end with no start, and a piece too many (a stray piece along
+    another) a start with no end; the polygon check alone can miss either
+    when the piece is short. Every end is matched to a different start (see
+    :func:`_loop_closures`), so both show.
     """
     if not boundary:
         return True
+    gaps, _ = _loop_closures(boundary)
+    return bool(np.all(gaps <= tol))
+
+
+def _loop_closures(boundary: Sequence[BoundaryPiece]) -> tuple[Array, Array]:
+    """Close the loops: each piece's end joined to a different piece's start.
+
+    Ends meet starts only to within the splitter's rounding (and, where curves
+    are nearly tangent, to 1e-8). The match is each end's nearest start where
+    no other end claims it, the fewest total gap for the rest. Returns the
+    gaps' lengths, shape (N,), and Green's term of the straight segment that
+    closes each gap, ``1/2 (e x s)``, shape (N,): with them the pieces form
+    closed loops whose area does not depend on where the origin is (an open
+    gap g at distance |x| from it would add about ``|x| g / 2``).
+    """
     path = _oriented_points(boundary)
     starts, stops = path[:, 0], path[:, 2]
-    if len(boundary) <= DENSE_PAIRS:
-        gaps = np.sqrt(((stops[:, None, :] - starts[None, :, :]) ** 2).sum(axis=-1))
-        return bool(np.all(gaps.min(axis=1) <= tol))
-    dist, _ = cKDTree(starts).query(stops)
-    return bool(np.all(dist <= tol))
+    n = len(boundary)
+    if n <= DENSE_PAIRS:
+        dist = np.sqrt(((stops[:, None, :] - starts[None, :, :]) ** 2).sum(axis=-1))
+        match = dist.argmin(axis=1)
+    else:
+        _, match = cKDTree(starts).query(stops)
+        dist = None
+    claims = np.bincount(match, minlength=n)
+    open_stops = np.flatnonzero(claims[match] > 1)
+    if len(open_stops):
+        taken = np.zeros(n, dtype=bool)
+        taken[match[claims[match] == 1]] = True
+        free = np.flatnonzero(~taken)
+        rest = stops[open_stops]
+        cost = np.sqrt(((rest[:, None, :] - starts[free][None, :, :]) ** 2).sum(axis=-1))
+        rows, cols = linear_sum_assignment(cost)
+        match = match.copy()
+        match[open_stops[rows]] = free[cols]
+    to = starts[match]
+    gaps = np.hypot(to[:, 0] - stops[:, 0], to[:, 1] - stops[:, 1])
+    closing = 0.5 * (stops[:, 0] * to[:, 1] - stops[:, 1] * to[:, 0])
+    return gaps, closing
 
 
 def _green_area(boundary: Sequence[BoundaryPiece], scale: float) -> float:
     area = float(sum(bp.orientation * bp.piece.green() for bp in boundary))
+    if boundary:
+        area += float(_loop_closures(boundary)[1].sum())
     return max(area, 0.0) if area > -AREA_ROUNDING * scale * scale else area
 
 

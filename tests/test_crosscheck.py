@@ -145,6 +145,23 @@ REGRESSIONS = {
     "WF of no failures": Robot.from_degrees(
         [1.6640625, 2, 1], [(-39, 39), (-181, -179), (-5, 5)], None, []
     ),
+    # A2 ends 2.4e-4 rad past 0: four circles within 1e-8 of each other, and a face
+    # arc 4e-9 from another along part of its piece; that stretch was counted twice
+    # (W0 5.466381, not 5.466174: the known inexact case of session 2)
+    "partial duplicate": Robot(
+        links=(0.9045670029659001, 0.6980396602478742, 1.1268771045357255),
+        artificial=(
+            JointLimits(2.8129130794005053, 3.470272227779081),
+            JointLimits(-1.4380660021429248, 0.0002390493375400253),
+            JointLimits(-0.5129128374008992, 3.5137901597630536),
+        ),
+        physical=(
+            None,
+            JointLimits(-1.4380660021429248, 2.844063638323473),
+            JointLimits(-1.5699794055363854, 3.612728917871007),
+        ),
+        failures=(1, 2, 3),
+    ),
 }
 
 

@@ -25,6 +25,7 @@ two circles:
 from __future__ import annotations
 
 import itertools
+import math
 from collections.abc import Callable, Hashable, Sequence
 from dataclasses import dataclass, replace
 
@@ -51,6 +52,7 @@ from .tolerances import (
     SIDE_POLYLINE_ERROR,
     SNAP_TOL,
     TANGENT_TOL,
+    TWO_PI,
 )
 
 __all__ = ["BoundaryPiece", "Region", "build_region", "interior_points", "restrict_curve"]
@@ -270,7 +272,65 @@ def _without_duplicates(boundary: list[BoundaryPiece], tol: float) -> list[Bound
     for i, j in reverse:
         if i != j and i not in drop and j not in drop:
             drop.update((i, j))
+    for i, j in _covered_pairs(boundary, path, tol):
+        if i not in drop and j not in drop:
+            drop.add(j)
     return [bp for k, bp in enumerate(boundary) if k not in drop]
+
+
+def _covered_pairs(
+    boundary: Sequence[BoundaryPiece], path: Array, tol: float
+) -> list[tuple[int, int]]:
+    """Pairs ``(i, j)``: piece ``j`` runs along part of piece ``i``, the same way, within ``tol``.
+
+    Where curves nearly coincide only over part of a piece, their cuts differ
+    and the two pieces do not match end to end: W0 of L = [0.905, 0.698,
+    1.127] with A2 ending 2.4e-4 rad past 0 has a face arc 4e-9 from another
+    along 1.5e-4 of its 4.4e-4, and that stretch was counted twice (W0 4e-5
+    too big). ``j``'s start, middle and end must lie on ``i`` within ``tol``
+    and in ``i``'s direction; ``i`` is then kept, ``j`` dropped.
+    """
+    lo = path.min(axis=1) - tol
+    hi = path.max(axis=1) + tol
+    out: list[tuple[int, int]] = []
+    for i, bp in enumerate(boundary):
+        curve = bp.piece.curve
+        if isinstance(curve, Arc):
+            # Each half of an arc piece under half a turn lies within its sagitta of
+            # its chord, in the box of the piece's three points; a longer piece
+            # within its diameter of any of them.
+            quarter = (bp.piece.tb - bp.piece.ta) / 4.0
+            bulge = curve.radius * (1.0 - math.cos(quarter) if quarter < math.pi / 4 else 2.0)
+            box_lo, box_hi = lo[i] - bulge, hi[i] + bulge
+        else:
+            coarse = SIDE_POLYLINE_ERROR * curve.scale
+            poly = bp.polyline(coarse)
+            box_lo = poly.min(axis=0) - coarse - tol
+            box_hi = poly.max(axis=0) + coarse + tol
+        inside = np.all((path >= box_lo) & (path <= box_hi), axis=(1, 2))
+        inside[i] = False
+        js = np.flatnonzero(inside)
+        if len(js) == 0:
+            continue
+        pts = path[js].reshape(-1, 2)
+        if isinstance(curve, Arc):
+            rel = pts - np.array(curve.center)
+            near = np.abs(np.hypot(rel[:, 0], rel[:, 1]) - curve.radius) <= tol
+            u = interval_offset(np.arctan2(rel[:, 1], rel[:, 0]), bp.piece.ta)
+            u = np.where(u > math.pi + 0.5 * (bp.piece.tb - bp.piece.ta), u - TWO_PI, u)
+            slack = tol / curve.radius
+            near &= (u >= -slack) & (u <= bp.piece.tb - bp.piece.ta + slack)
+            along = u if bp.orientation > 0 else -u
+        else:
+            line = shapely.LineString(bp.polyline(0.25 * tol))  # in the piece's direction
+            points = shapely.points(pts)
+            near = shapely.distance(points, line) <= tol
+            along = shapely.line_locate_point(line, points)
+        near = near.reshape(len(js), 3).all(axis=1)
+        along = along.reshape(len(js), 3)
+        forward = (along[:, 0] < along[:, 1]) & (along[:, 1] < along[:, 2])
+        out += [(i, int(j)) for j in js[near & forward]]
+    return out
 
 
 def _close_pairs(a: Array, b: Array, tol: float) -> list[tuple[int, int]]:

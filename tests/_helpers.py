@@ -9,9 +9,17 @@ import shapely
 from hypothesis import strategies as st
 
 import ftws
+from ftws.arrangement import Arc, restrict_curve
 from ftws.reference import reference_contains
-from ftws.regions import boundary_is_closed, polygons_from_boundary
+from ftws.regions import (
+    Membership,
+    Region,
+    boundary_is_closed,
+    build_region,
+    polygons_from_boundary,
+)
 from ftws.robot import Robot
+from ftws.tolerances import AREA_ROUNDING, GREEN_CHORD_ERROR
 
 PAPER = dict(links=(1.0, 2.0, 1.0), artificial=[(-11, 11), (-100, 100), (-150, 150)])
 
@@ -19,6 +27,9 @@ PAPER = dict(links=(1.0, 2.0, 1.0), artificial=[(-11, 11), (-100, 100), (-150, 1
 REF_SAMPLES = 513
 # Grid of points per axis in the cross-checks (over [-1.05, 1.05] * reach).
 REF_GRID = 32
+# A point where the engine and the reference disagree is judged again by the
+# reference with this many times finer lock angles (see crosscheck).
+RECHECK_FACTOR = 64
 
 
 def sampling_tolerance(robot: Robot, samples: int = REF_SAMPLES) -> float:
@@ -86,7 +97,19 @@ def crosscheck(robot: Robot, n: int = REF_GRID, samples: int = REF_SAMPLES) -> d
         far = dist > band + 2 * ws.max_error
         exact = ws.contains(name, pts)
         geom = shapely.contains_xy(ws.geometry(name), pts[:, 0], pts[:, 1])
-        n_ref = int(np.sum((exact != ref[name]) & far))
+        suspect = np.flatnonzero((exact != ref[name]) & far)
+        if len(suspect):
+            # Sampling can also miss a set of failing lock angles narrower than h
+            # far from every boundary: where a healthy 2R's unreachable lens is
+            # thin in angle everywhere (both elbows of W1's 2R a hair inside a
+            # 75-degree gap of B2: every point of a band 0.5 deep fails for only
+            # 0.13-0.6 degrees of A1). Points the reference misjudges only for
+            # want of samples change their verdict at finer ones; a real engine
+            # error does not, so only the disagreements that remain count.
+            finer = RECHECK_FACTOR * (samples - 1) + 1
+            again = reference_contains(robot, pts[suspect], finer)[name]
+            suspect = suspect[exact[suspect] != again]
+        n_ref = len(suspect)
         n_geom = int(np.sum((geom != exact) & (dist > 2 * ws.max_error + 1e-9)))
         # Counting grid points estimates the area to within (perimeter x cell);
         # sampling misjudges at most a band of width `band` along the boundary.
@@ -127,9 +150,41 @@ def crosscheck(robot: Robot, n: int = REF_GRID, samples: int = REF_SAMPLES) -> d
                     f"area {ws.area(name):.9g} vs a 100x finer polygon {poly.area:.9g} "
                     f"(tol {length * fine:.3g})"
                 )
+            # Rebuilt from its own true pieces (as WF is from its parts' pieces), a
+            # region must keep its area: a piece lost or doubled in the re-split
+            # shows here (WF of F = {} once lost a 6e-8 rad piece of W0's).
+            again = _rebuilt_area(region, lambda xy, n=name: ws.contains(n, xy), robot.reach)
+            curved = [bp for bp in region.boundary if not isinstance(bp.curve, Arc)]
+            # (Green's chords along a curve that is not a circle are within
+            # GREEN_CHORD_ERROR * reach * its length; arcs are exact to rounding.)
+            slack = AREA_ROUNDING * robot.reach**2 + GREEN_CHORD_ERROR * robot.reach * sum(
+                shapely.LineString(bp.polyline(region.max_error)).length for bp in curved
+            )
+            if abs(again - ws.area(name)) > slack:
+                msgs.append(
+                    f"area {ws.area(name):.12g} vs rebuilt from its pieces {again:.12g} "
+                    f"(tol {slack:.3g})"
+                )
         if msgs:
             problems[name] = "; ".join(msgs)
+    # WF lies in each of its parts, and is W0 itself when no joint may fail.
+    wf_msgs = []
+    for part in region_parts(robot, "WF"):
+        slack = AREA_ROUNDING * robot.reach**2
+        if not (ws.regions["WF"].exact_area and ws.regions[part].exact_area):
+            slack += boundary_lines(ws, [part]).length * ws.regions[part].max_error
+        if ws.area("WF") > ws.area(part) + slack:
+            wf_msgs.append(f"area {ws.area('WF'):.12g} exceeds {part}'s {ws.area(part):.12g}")
+    if not robot.failures and ws.area("WF") != ws.area("W0"):
+        wf_msgs.append(f"F is empty but WF's area {ws.area('WF'):.12g} is not W0's")
+    if wf_msgs:
+        problems["WF"] = "; ".join([problems["WF"], *wf_msgs] if "WF" in problems else wf_msgs)
     return problems
+
+
+def _rebuilt_area(region: Region, membership: Membership, scale: float) -> float:
+    curves = [restrict_curve(bp.curve, bp.piece.ta, bp.piece.tb) for bp in region.boundary]
+    return build_region(region.name, curves, membership, scale, region.max_error).area
 
 
 def _interval(

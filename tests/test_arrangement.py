@@ -117,6 +117,36 @@ def test_coincident_arcs_share_their_cuts_and_pieces() -> None:
     assert sum(p.tb - p.ta for p in pieces) == pytest.approx(3 * math.pi / 2, abs=1e-12)
 
 
+def test_arc_ending_tangentially_on_an_arc_cuts_it_at_that_end() -> None:
+    """An arc that starts on the unit circle nearly tangent to it (1e-8 rad apart).
+
+    Their closed-form meeting is ill-conditioned there (1.2e-8 off along the
+    curves without the junction cut); the start itself is exact, so the
+    circle must be cut at it, within rounding.
+    """
+    a = circle(0, 0, 1, -0.5, 1.0)
+    beta = 0.1 + 1e-8
+    start = a.point(0.1)
+    centre = start - 0.75 * np.array([math.cos(beta), math.sin(beta)])
+    b = Arc.from_circle(centre, 0.75, beta, 0.5)
+    ends = [a.point(p.tb) for p in split_into_pieces([a, b], SCALE) if p.curve is a]
+    assert min(math.dist(e, b.point(b.t0)) for e in ends) <= EXACT
+
+
+def test_adjacent_tiny_arcs_of_one_circle_stay_two_pieces() -> None:
+    """WF rebuilt from W0's pieces: two pieces of one circle, 3.7e-8 and 6e-8 rad, side by side.
+
+    Their middles and spans differ by less than SAME_PIECE_ANGLE (1e-7), yet
+    they are different pieces (they differ by a whole span): both must stay,
+    or WF loses a piece of W0's boundary.
+    """
+    t0, t1, t2 = -2.564538771494085, -2.5645387349938424, -2.5645386753891986
+    a = circle(-0.9, 0.4, 1.5, t0, t1 - t0)
+    b = circle(-0.9, 0.4, 1.5, t1, t2 - t1)
+    pieces = split_into_pieces([a, b], SCALE)
+    assert sorted((p.ta, p.tb) for p in pieces) == [(t0, pytest.approx(t1)), (t1, t2)]
+
+
 # -- arc / curve ---------------------------------------------------------------------------
 
 

@@ -117,6 +117,51 @@ REGRESSIONS = {
         physical=(None, None, None),
         failures=(1, 2, 3),
     ),
+    # W1's failing lock angles a window of 0.13-0.6 degrees across a band 0.5 deep
+    # (far from any boundary): the 513-angle reference stepped over one (the engine
+    # was right; the cross-check now asks a 64x finer reference at disagreements)
+    "narrow failing window": Robot.from_degrees(
+        [1, 1.01953125, 0.62109375],
+        [(-36.5, 36.5), (-6.375, 278.375), (0, 360)],
+        [None, (-6.375, 278.375), None],
+        failures=(),
+    ),
+    # A2, A3 1 degree wide: a face arc ends on its own nJ3 = 0 circle tangentially,
+    # the closed-form meeting 2e-8 off its end; the path from there to the corner
+    # was counted twice (once on each curve): W0 4.46e-4, not 4.77e-4
+    "tangent junction": Robot(
+        links=(0.5558599285264205, 0.5, 0.25),
+        artificial=(
+            JointLimits(-2.801558702147257, 0.9010416515546186),
+            JointLimits(-0.0087266462607728, 0.00872664625912783),
+            JointLimits(0.008538519934432925, 0.025991812454549856),
+        ),
+        physical=(JointLimits(-2.80155870214731, 2.812472115327958), None, None),
+        failures=(1, 2, 3),
+    ),
+    # F = {}: WF rebuilt from W0's pieces lost one 6e-8 rad long (two pieces of a
+    # circle side by side were taken for one); W0 itself was 3.6e-8 too big before
+    # the junction cuts ("tangent junction")
+    "WF of no failures": Robot.from_degrees(
+        [1.6640625, 2, 1], [(-39, 39), (-181, -179), (-5, 5)], None, []
+    ),
+    # A2 ends 2.4e-4 rad past 0: four circles within 1e-8 of each other, and a face
+    # arc 4e-9 from another along part of its piece; that stretch was counted twice
+    # (W0 5.466381, not 5.466174: the known inexact case of session 2)
+    "partial duplicate": Robot(
+        links=(0.9045670029659001, 0.6980396602478742, 1.1268771045357255),
+        artificial=(
+            JointLimits(2.8129130794005053, 3.470272227779081),
+            JointLimits(-1.4380660021429248, 0.0002390493375400253),
+            JointLimits(-0.5129128374008992, 3.5137901597630536),
+        ),
+        physical=(
+            None,
+            JointLimits(-1.4380660021429248, 2.844063638323473),
+            JointLimits(-1.5699794055363854, 3.612728917871007),
+        ),
+        failures=(1, 2, 3),
+    ),
 }
 
 

@@ -13,6 +13,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import ftws
+from ftws.curves import Arc
+from ftws.regions import build_region
 from ftws.robot import Robot
 
 from ._helpers import PAPER, boundary_lines
@@ -221,3 +223,50 @@ def test_split_orders_few_and_many_cuts_alike(physical, monkeypatch) -> None:
         many = arrangement.split_into_pieces(curves, robot.reach)
         assert len(few) > 0
         assert [(id(p.curve), p.ta, p.tb) for p in few] == [(id(p.curve), p.ta, p.tb) for p in many]
+
+
+@pytest.mark.parametrize("turn", [0.26, 0.52, 0.79])
+def test_a_thin_crescent_keeps_its_face(turn: float) -> None:
+    """Inside the unit circle, outside a unit circle 3 chord errors away: a crescent.
+
+    Its face is 3 chord errors thick at most, and ``point_on_surface`` lands 0.9
+    of one from the chords, outside the exact crescent (the inner circle's
+    chords cut into its disc): the face must still be kept, labelled at a point
+    farther from its edges than the chord error.
+    """
+    error = 1e-3
+    d = 3 * error
+    inner = (d * math.sin(turn), -d * math.cos(turn))
+    circles = [Arc.from_circle(c, 1.0, 0.0, 2 * math.pi) for c in ((0.0, 0.0), inner)]
+
+    def crescent(p: np.ndarray) -> np.ndarray:
+        return (np.hypot(p[:, 0], p[:, 1]) <= 1) & (
+            np.hypot(p[:, 0] - inner[0], p[:, 1] - inner[1]) >= 1
+        )
+
+    region = build_region("crescent", circles, crescent, 1.0, error)
+    # pi minus the lens of two unit circles d apart, in closed form
+    exact = math.pi - (2 * math.acos(d / 2) - d / 2 * math.sqrt(4 - d * d))
+    assert region.area == pytest.approx(exact, rel=1e-12)
+    # The polygon's chords lie within the error of both circles: its area is within
+    # the perimeter (4 pi) times the error, and half the crescent at the very least.
+    assert abs(region.geometry.area - exact) <= 4 * math.pi * error
+    assert region.geometry.area > exact / 2
+
+
+def test_a_gap_in_the_boundary_does_not_move_the_area_with_the_origin() -> None:
+    """A unit disc about (3, 0) whose lower arc stops 1e-8 rad short of the upper one's start.
+
+    Green's theorem needs closed loops: left open, the 1e-8 gap at (4, 0) would
+    drop its wedge from the origin, 2e-8 (|x| g / 2). The loop is closed by the
+    segment across the gap, whose own area is of order g**3.
+    """
+    upper = Arc.from_circle((3.0, 0.0), 1.0, 0.0, math.pi)
+    lower = Arc.from_circle((3.0, 0.0), 1.0, math.pi, math.pi - 1e-8)
+
+    def disc(p: np.ndarray) -> np.ndarray:
+        return np.hypot(p[:, 0] - 3.0, p[:, 1]) <= 1.0
+
+    region = build_region("disc", [upper, lower], disc, scale=4.0, max_error=1e-4)
+    assert region.exact_area
+    assert region.area == pytest.approx(math.pi, abs=1e-14)

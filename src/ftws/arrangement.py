@@ -39,6 +39,7 @@ from .curves import (
     restrict_curve,
 )
 from .meetings import (
+    arc_end_junctions,
     arc_meetings,
     arc_param,
     curve_arc_params,
@@ -55,6 +56,7 @@ from .tolerances import (
     FEW_CUTS,
     MERGE_TOL,
     SAME_PIECE_ANGLE,
+    SAME_PIECE_FRACTION,
     TANGENT_TOL,
     TWO_PI,
 )
@@ -233,6 +235,7 @@ def split_into_pieces(
     if len(label) != n:
         raise ValueError(f"groups must give one label per curve ({n}), got {len(label)}")
     coincident = arc_meetings(arcs, scale, arc_idx, cuts)
+    arc_end_junctions(arcs, scale, arc_idx, cuts)
     prefetch_samples([c for c in curves if isinstance(c, ParamCurve)], scale)
     near_boxes = curve_boxes_near(curves, scale) if n - len(arc_idx) > 1 else None
     # Meetings with arcs, for the curves of one group (and so the arcs they must
@@ -322,15 +325,13 @@ def split_into_pieces(
         rad = np.array([c.radius for c in group_arcs])
         mid = 0.5 * (pa[at] + pb[at])
         span = pb[at] - pa[at]
+        tol = np.minimum(SAME_PIECE_ANGLE, SAME_PIECE_FRACTION * np.minimum.outer(span, span))
         same = (
             (np.abs(cen[:, None, 0] - cen[None, :, 0]) <= same_circle)
             & (np.abs(cen[:, None, 1] - cen[None, :, 1]) <= same_circle)
             & (np.abs(rad[:, None] - rad[None, :]) <= same_circle)
-            & (
-                np.abs(np.mod(mid[:, None] - mid[None, :] + math.pi, TWO_PI) - math.pi)
-                < SAME_PIECE_ANGLE
-            )
-            & (np.abs(span[:, None] - span[None, :]) < SAME_PIECE_ANGLE)
+            & (np.abs(np.mod(mid[:, None] - mid[None, :] + math.pi, TWO_PI) - math.pi) < tol)
+            & (np.abs(span[:, None] - span[None, :]) < tol)
         )
         seen = np.zeros(len(at), dtype=bool)
         for i in range(len(at)):
@@ -383,10 +384,17 @@ def _same_arc_piece(
     b: tuple[float, float, float, float, float],
     same_circle: float,
 ) -> bool:
-    """Whether two arc pieces (centre, radius, mid angle, span) are one piece of one circle."""
+    """Whether two arc pieces (centre, radius, mid angle, span) are one piece of one circle.
+
+    Their middles and spans must agree within ``SAME_PIECE_ANGLE`` and within a
+    fraction of the shorter span: two pieces side by side differ by a whole
+    span, which for pieces shorter than the angle (a 6e-8 rad piece next to a
+    4e-8 one, WF rebuilt from W0's pieces) is below it.
+    """
     if abs(a[0] - b[0]) > same_circle or abs(a[1] - b[1]) > same_circle:
         return False
     if abs(a[2] - b[2]) > same_circle:
         return False
+    tol = min(SAME_PIECE_ANGLE, SAME_PIECE_FRACTION * min(a[4], b[4]))
     dmid = abs((a[3] - b[3] + math.pi) % TWO_PI - math.pi)
-    return dmid < SAME_PIECE_ANGLE and abs(a[4] - b[4]) < SAME_PIECE_ANGLE
+    return dmid < tol and abs(a[4] - b[4]) < tol

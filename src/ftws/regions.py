@@ -25,6 +25,7 @@ two circles:
 from __future__ import annotations
 
 import itertools
+import math
 from collections.abc import Callable, Hashable, Sequence
 from dataclasses import dataclass, replace
 
@@ -45,13 +46,15 @@ from .tolerances import (
     EPS_FRACTION,
     EPS_MAX,
     EPS_MIN,
+    FACE_CLEARANCE,
     REFINE_STEPS,
     SIDE_POLYLINE_ERROR,
     SNAP_TOL,
     TANGENT_TOL,
+    TWO_PI,
 )
 
-__all__ = ["BoundaryPiece", "Region", "build_region", "restrict_curve"]
+__all__ = ["BoundaryPiece", "Region", "build_region", "interior_points", "restrict_curve"]
 
 Array = npt.NDArray[np.float64]
 Membership = Callable[[Array], npt.NDArray[np.bool_]]
@@ -292,8 +295,6 @@ def _without_duplicates(boundary: list[BoundaryPiece], tol: float) -> list[Bound
     back = path[:, ::-1].reshape(len(boundary), 6)
     same = _close_pairs(fwd, fwd, tol)
     reverse = _close_pairs(fwd, back, tol)
-    if not same and not reverse:
-        return boundary
     drop: set[int] = set()
     for i, j in same:
         if i < j and i not in drop:
@@ -301,7 +302,65 @@ def _without_duplicates(boundary: list[BoundaryPiece], tol: float) -> list[Bound
     for i, j in reverse:
         if i != j and i not in drop and j not in drop:
             drop.update((i, j))
+    for i, j in _covered_pairs(boundary, path, tol):
+        if i not in drop and j not in drop:
+            drop.add(j)
     return [bp for k, bp in enumerate(boundary) if k not in drop]
+
+
+def _covered_pairs(
+    boundary: Sequence[BoundaryPiece], path: Array, tol: float
+) -> list[tuple[int, int]]:
+    """Pairs ``(i, j)``: piece ``j`` runs along part of piece ``i``, the same way, within ``tol``.
+
+    Where curves nearly coincide only over part of a piece, their cuts differ
+    and the two pieces do not match end to end: W0 of L = [0.905, 0.698,
+    1.127] with A2 ending 2.4e-4 rad past 0 has a face arc 4e-9 from another
+    along 1.5e-4 of its 4.4e-4, and that stretch was counted twice (W0 4e-5
+    too big). ``j``'s start, middle and end must lie on ``i`` within ``tol``
+    and in ``i``'s direction; ``i`` is then kept, ``j`` dropped.
+    """
+    lo = path.min(axis=1) - tol
+    hi = path.max(axis=1) + tol
+    out: list[tuple[int, int]] = []
+    for i, bp in enumerate(boundary):
+        curve = bp.piece.curve
+        if isinstance(curve, Arc):
+            # Each half of an arc piece under half a turn lies within its sagitta of
+            # its chord, in the box of the piece's three points; a longer piece
+            # within its diameter of any of them.
+            quarter = (bp.piece.tb - bp.piece.ta) / 4.0
+            bulge = curve.radius * (1.0 - math.cos(quarter) if quarter < math.pi / 4 else 2.0)
+            box_lo, box_hi = lo[i] - bulge, hi[i] + bulge
+        else:
+            coarse = SIDE_POLYLINE_ERROR * curve.scale
+            poly = bp.polyline(coarse)
+            box_lo = poly.min(axis=0) - coarse - tol
+            box_hi = poly.max(axis=0) + coarse + tol
+        inside = np.all((path >= box_lo) & (path <= box_hi), axis=(1, 2))
+        inside[i] = False
+        js = np.flatnonzero(inside)
+        if len(js) == 0:
+            continue
+        pts = path[js].reshape(-1, 2)
+        if isinstance(curve, Arc):
+            rel = pts - np.array(curve.center)
+            near = np.abs(np.hypot(rel[:, 0], rel[:, 1]) - curve.radius) <= tol
+            u = interval_offset(np.arctan2(rel[:, 1], rel[:, 0]), bp.piece.ta)
+            u = np.where(u > math.pi + 0.5 * (bp.piece.tb - bp.piece.ta), u - TWO_PI, u)
+            slack = tol / curve.radius
+            near &= (u >= -slack) & (u <= bp.piece.tb - bp.piece.ta + slack)
+            along = u if bp.orientation > 0 else -u
+        else:
+            line = shapely.LineString(bp.polyline(0.25 * tol))  # in the piece's direction
+            points = shapely.points(pts)
+            near = shapely.distance(points, line) <= tol
+            along = shapely.line_locate_point(line, points)
+        near = near.reshape(len(js), 3).all(axis=1)
+        along = along.reshape(len(js), 3)
+        forward = (along[:, 0] < along[:, 1]) & (along[:, 1] < along[:, 2])
+        out += [(i, int(j)) for j in js[near & forward]]
+    return out
 
 
 def _close_pairs(a: Array, b: Array, tol: float) -> list[tuple[int, int]]:
@@ -414,12 +473,50 @@ def polygons_from_boundary(
     faces = faces[shapely.area(faces) > 0]
     if len(faces) == 0:
         return shapely.Polygon(), length
-    reps = shapely.get_coordinates(shapely.point_on_surface(faces))
-    keep = membership(reps)
+    keep = membership(interior_points(faces, max_error))
     if not keep.any():
         return shapely.Polygon(), length
     merged = shapely.unary_union(faces[keep])
     return shapely.normalize(merged), length
+
+
+def interior_points(faces: npt.NDArray[np.object_], max_error: float) -> Array:
+    """One point inside each polygon face, farther than the chord error from its edges if it can be.
+
+    A face's edges are polylines within ``max_error`` of exact curves, so a
+    point farther than that from them lies on the same side of every exact
+    curve as the face: the exact test there labels the whole face.
+    ``point_on_surface`` is cheap but can land next to an edge of a thin,
+    curved face (a crescent 3 chord errors thick: 0.9 of one from its chords,
+    outside the exact region, and the face was dropped); where it lands closer
+    than ``FACE_CLEARANCE`` chord errors, the point farthest from the edges
+    (the centre of the largest inscribed circle) is taken when it is farther.
+
+    Parameters
+    ----------
+    faces : ndarray of shapely Polygons, shape (N,)
+    max_error : float
+        Largest distance of the faces' edges from the exact curves.
+
+    Returns
+    -------
+    ndarray, shape (N, 2)
+
+    Examples
+    --------
+    >>> thin = shapely.box(0.0, 0.0, 10.0, 0.01)
+    >>> interior_points(np.array([thin]), 1e-3).round(6).tolist()
+    [[5.0, 0.005]]
+    """
+    points = shapely.point_on_surface(faces)
+    clearance = shapely.distance(points, shapely.boundary(faces))
+    close = np.flatnonzero(clearance < FACE_CLEARANCE * max_error)
+    if len(close):
+        circles = shapely.maximum_inscribed_circle(faces[close])
+        centres = shapely.get_point(circles, 0)
+        better = shapely.length(circles) > clearance[close]
+        points[close[better]] = centres[better]
+    return shapely.get_coordinates(points)
 
 
 def count_components(geometry: shapely.Geometry) -> int:
@@ -519,29 +616,66 @@ def build_region(
 
 
 def boundary_is_closed(boundary: Sequence[BoundaryPiece], tol: float) -> bool:
-    """Whether the oriented pieces form closed loops: every end meets a start within ``tol``.
+    """Whether the oriented pieces form closed loops: each end meets its own start within ``tol``.
 
     Green's theorem gives the area only over closed loops; a piece missing
     from the boundary (a meeting point the splitter missed, a misjudged piece)
-    leaves an end with no start, which the polygon check alone can miss when
-    the piece is short.
+    leaves an end with no start, and a piece too many (a stray piece along
+    another) a start with no end; the polygon check alone can miss either
+    when the piece is short. Every end is matched to a different start (see
+    :func:`_loop_closures`), so both show.
     """
     if not boundary:
         return True
+    gaps, _ = _loop_closures(boundary)
+    return bool(np.all(gaps <= tol))
+
+
+def _loop_closures(boundary: Sequence[BoundaryPiece]) -> tuple[Array, Array]:
+    """Close the loops: each piece's end joined to a different piece's start.
+
+    Ends meet starts only to within the splitter's rounding (and, where curves
+    are nearly tangent, to 1e-8). The match is each end's nearest start where
+    no other end claims it, the fewest total gap for the rest. Returns the
+    gaps' lengths, shape (N,), and Green's term of the straight segment that
+    closes each gap, ``1/2 (e x s)``, shape (N,): with them the pieces form
+    closed loops whose area does not depend on where the origin is (an open
+    gap g at distance |x| from it would add about ``|x| g / 2``).
+    """
     path = _oriented_points(boundary)
     starts, stops = path[:, 0], path[:, 2]
-    if len(boundary) <= DENSE_PAIRS:
-        gaps = np.sqrt(((stops[:, None, :] - starts[None, :, :]) ** 2).sum(axis=-1))
-        return bool(np.all(gaps.min(axis=1) <= tol))
-    from scipy.spatial import cKDTree  # imported here: scipy.spatial is slow to load
+    n = len(boundary)
+    if n <= DENSE_PAIRS:
+        dist = np.sqrt(((stops[:, None, :] - starts[None, :, :]) ** 2).sum(axis=-1))
+        match = dist.argmin(axis=1)
+    else:
+        from scipy.spatial import cKDTree  # imported here: scipy.spatial is slow to load
 
-    dist, _ = cKDTree(starts).query(stops)
-    return bool(np.all(dist <= tol))
+        _, match = cKDTree(starts).query(stops)
+    claims = np.bincount(match, minlength=n)
+    open_stops = np.flatnonzero(claims[match] > 1)
+    if len(open_stops):
+        taken = np.zeros(n, dtype=bool)
+        taken[match[claims[match] == 1]] = True
+        free = np.flatnonzero(~taken)
+        rest = stops[open_stops]
+        cost = np.sqrt(((rest[:, None, :] - starts[free][None, :, :]) ** 2).sum(axis=-1))
+        from scipy.optimize import linear_sum_assignment  # imported here: slow to load
+
+        rows, cols = linear_sum_assignment(cost)
+        match = match.copy()
+        match[open_stops[rows]] = free[cols]
+    to = starts[match]
+    gaps = np.hypot(to[:, 0] - stops[:, 0], to[:, 1] - stops[:, 1])
+    closing = 0.5 * (stops[:, 0] * to[:, 1] - stops[:, 1] * to[:, 0])
+    return gaps, closing
 
 
 def _green_area(boundary: Sequence[BoundaryPiece], scale: float) -> float:
     greens = pieces_green([bp.piece for bp in boundary])
     area = float(sum(bp.orientation * g for bp, g in zip(boundary, greens)))
+    if boundary:
+        area += float(_loop_closures(boundary)[1].sum())
     return max(area, 0.0) if area > -AREA_ROUNDING * scale * scale else area
 
 

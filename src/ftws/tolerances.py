@@ -84,6 +84,7 @@ __all__ = [
     "STALL_GAIN",
     "TINY",
     "EPS_FRACTION",
+    "SAME_PIECE_FRACTION",
     "COS_SLACK",
     "NULL_SINGULAR_TOL",
     "MIN_STEP_FRACTION",
@@ -252,6 +253,8 @@ STALL_GAIN = 1e-4
 TINY = 1e-300
 #: The side-test offset never exceeds this fraction of the distance to the nearest other curve.
 EPS_FRACTION = 0.25
+#: Two pieces of one circle are one piece only if they agree within this fraction of the shorter.
+SAME_PIECE_FRACTION = 0.25
 #: A cosine this far beyond +-1 (rounding) still gives the double root.
 COS_SLACK = 1e-12
 #: Default ``singular_tol`` of the null-vector trace: ``|nJ| < tol * reach**2`` is singular.
@@ -272,7 +275,7 @@ STEP_SLACK = 1e-9
 ROOT_COS_SLACK = 1e-9
 #: A tangency counts as on a path's segment within this fraction of the segment.
 ON_SEGMENT_SLACK = 1e-9
-#: A tolerance-map face's interior point must lie this many chord errors from its edges.
+#: A polygon face is labelled at a point this many chord errors from its edges where it can be.
 FACE_CLEARANCE = 4.0
 
 # -- degrees, at the input edge ---------------------------------------------------------------

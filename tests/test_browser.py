@@ -422,7 +422,7 @@ def test_presets_save_load_and_export(page, tmp_path: Path) -> None:
         _press(page, "Load design (JSON)")
     chooser.value.set_files(str(bad_file))
     _wait_for_text(page, "Could not load bad.json")
-    _wait_for_text(page, "links must be a list of 3 entries")
+    _wait_for_text(page, "links must have 3 entries")
 
 
 def _check_png(data: bytes) -> None:

@@ -43,6 +43,27 @@ def test_any_design_in_range_round_trips(links, artificial, physical, failures) 
     assert gs.design_from_json(design.to_json()) == design
 
 
+#: A file as the GUI's own Design record wrote it before the GUI used the core's (issue 9).
+SAVED_BEFORE_ISSUE_9 = """{
+  "format": "ftws-design",
+  "version": 1,
+  "links": [1.0, 2.0, 1.0],
+  "artificial": [[-11.0, 11.0], [-100.0, 100.0], [-90.0, 90.0]],
+  "physical": [null, [-170.0, 170.0], null],
+  "failures": [2, 3]
+}
+"""
+
+
+def test_a_design_file_saved_before_the_core_record_still_loads() -> None:
+    design = gs.design_from_json(SAVED_BEFORE_ISSUE_9)
+    assert type(design) is ftws.Design and gs.Design is ftws.Design
+    assert design == ftws.Design.from_values(
+        (1, 2, 1), [(-11, 11), (-100, 100), (-90, 90)], [None, (-170, 170), None], (2, 3)
+    )
+    assert json.loads(design.to_json()) == json.loads(SAVED_BEFORE_ISSUE_9)
+
+
 def test_robot_summary_is_accepted_as_a_design() -> None:
     ws = ftws.compute(**FIG1.compute_kwargs())
     assert gs.design_from_dict(ws.summary()["robot"]) == FIG1
@@ -56,7 +77,7 @@ def test_robot_summary_is_accepted_as_a_design() -> None:
         ('{"links": [1, 2, 1]}', "missing the key 'artificial'"),
         ('{"format": "other", "links": [1, 2, 1], "artificial": []}', "format must be"),
         ('{"version": 7, "links": [1, 2, 1], "artificial": []}', "version must be 1"),
-        ('{"links": [1, 2], "artificial": [[0, 1], [0, 1], [0, 1]]}', "links must be a list of 3"),
+        ('{"links": [1, 2], "artificial": [[0, 1], [0, 1], [0, 1]]}', "links must have 3 entries"),
         ('{"links": [1, "a", 1], "artificial": [[0, 1], [0, 1], [0, 1]]}', r"links\[1\] must be"),
         ('{"links": [1, 2, 1], "artificial": [[0, 1], [0], [0, 1]]}', r"artificial\[1\] must be a"),
         (
@@ -75,9 +96,12 @@ def test_robot_summary_is_accepted_as_a_design() -> None:
         (
             '{"links": [1, 2, 1], "artificial": [[0, 1], [0, 1], [0, 1]],'
             ' "physical": [null, [5, -5], null]}',
-            r"physical\[1\] \(joint 2\)",
+            r"physical\[1\]: lo must be <= hi",
         ),
-        ('{"links": [1, 2, 1], "artificial": [[0, NaN], [0, 1], [0, 1]]}', "must be finite"),
+        (
+            '{"links": [1, 2, 1], "artificial": [[0, NaN], [0, 1], [0, 1]]}',
+            "must be a finite number",
+        ),
     ],
 )
 def test_bad_design_files_raise_value_error_naming_the_field(data: str, match: str) -> None:

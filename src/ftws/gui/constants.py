@@ -8,6 +8,8 @@ widths, heights, the camera's fit) live in :mod:`ftws.gui.style` and
 
 from __future__ import annotations
 
+from ..robot import DESIGN_FORMAT, DESIGN_VERSION
+
 __all__ = [
     "ANGLE_RANGE_DEG",
     "ANGLE_STEP_DEG",
@@ -38,10 +40,8 @@ ANGLE_STEP_DEG = 0.5
 DEFAULT_PHYSICAL_DEG = 170.0
 #: A computation running longer than this shows the busy indicator (seconds).
 BUSY_DELAY_S = 0.1
-#: Tag written into saved design files.
-DESIGN_FORMAT = "ftws-design"
-#: Version of the design file format.
-DESIGN_VERSION = 1
+# DESIGN_FORMAT and DESIGN_VERSION, the tag and version of saved design files,
+# are the core's (ftws.robot), re-exported here for the GUI.
 #: A click ray whose direction has |z| below this runs along the plane and misses it.
 RAY_PARALLEL_TOL = 1e-12
 #: Reaches closer than this (length units) are equal; also the floor of a fitted reach.

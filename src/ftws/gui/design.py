@@ -3,8 +3,9 @@
 The GUI is an edge of the package, so angles here are in **degrees**, as the
 user types them; they turn into radians once, inside :func:`ftws.compute`.
 
-- :class:`Design`, the record, and its JSON form (:meth:`Design.to_dict`);
-  reading a file back is :mod:`ftws.gui.design_file`'s job;
+- :class:`Design`, the record: the core :class:`ftws.Design` itself (its JSON
+  form is :meth:`~ftws.Design.to_dict`; reading a file back, with the GUI's
+  range checks, is :mod:`ftws.gui.design_file`'s job);
 - the edits one control makes (:func:`with_link`, :func:`with_artificial`,
   :func:`with_physical`, :func:`with_failure`);
 - :func:`check_design` (a design fits the GUI's controls) and
@@ -16,20 +17,13 @@ user types them; they turn into radians once, inside :func:`ftws.compute`.
 from __future__ import annotations
 
 import dataclasses
-import json
 from collections.abc import Iterable, Sequence
-from dataclasses import dataclass
 from typing import TypeVar
 
-from ..names import JOINTS, N_JOINTS
+from ..names import N_JOINTS
+from ..robot import Design
 from ..workspace import Workspace, compute
-from .constants import (
-    ANGLE_RANGE_DEG,
-    DEFAULT_PHYSICAL_DEG,
-    DESIGN_FORMAT,
-    DESIGN_VERSION,
-    LINK_RANGE,
-)
+from .constants import ANGLE_RANGE_DEG, DEFAULT_PHYSICAL_DEG, LINK_RANGE
 
 __all__ = [
     "Design",
@@ -56,89 +50,6 @@ def _triple(values: Iterable[_T]) -> tuple[_T, _T, _T]:
     if len(out) != N_JOINTS:
         raise ValueError(f"expected {N_JOINTS} entries (one per joint), got {len(out)}")
     return (out[0], out[1], out[2])
-
-
-@dataclass(frozen=True)
-class Design:
-    """A planar 3R design as the GUI edits it (angles in degrees).
-
-    Attributes
-    ----------
-    links : tuple of 3 float
-        Link lengths ``(l1, l2, l3)``.
-    artificial : tuple of 3 (lo, hi)
-        Artificial limits per joint, in degrees.
-    physical : tuple of 3 ((lo, hi) or None)
-        Physical limits per joint in degrees, ``None`` for a free joint.
-    failures : tuple of int
-        The failure-prone joints, a sorted subset of :data:`ftws.names.JOINTS`.
-
-    Examples
-    --------
-    >>> d = Design.from_values([1, 2, 1], [(-11, 11), (-100, 100), (-150, 150)])
-    >>> d.reach, d.failures
-    (4.0, (1, 2, 3))
-    """
-
-    links: tuple[float, float, float]
-    artificial: tuple[Pair, Pair, Pair]
-    physical: tuple[Pair | None, Pair | None, Pair | None] = (None, None, None)
-    failures: tuple[int, ...] = JOINTS
-
-    @classmethod
-    def from_values(
-        cls,
-        links: Sequence[float],
-        artificial: Sequence[Sequence[float]],
-        physical: Sequence[Sequence[float] | None] | None = None,
-        failures: Sequence[int] = JOINTS,
-    ) -> Design:
-        """Build a design from plain sequences (no range checks; see :func:`check_design`).
-
-        Examples
-        --------
-        >>> Design.from_values([1, 1, 1], [(-10, 10)] * 3).physical
-        (None, None, None)
-        """
-        phys: list[Sequence[float] | None] = (
-            [None] * N_JOINTS if physical is None else list(physical)
-        )
-        return cls(
-            links=_triple(float(x) for x in links),
-            artificial=_triple((float(a[0]), float(a[1])) for a in artificial),
-            physical=_triple(None if b is None else (float(b[0]), float(b[1])) for b in phys),
-            failures=tuple(sorted({int(j) for j in failures})),
-        )
-
-    @property
-    def reach(self) -> float:
-        """``l1 + l2 + l3``."""
-        return float(sum(self.links))
-
-    def compute_kwargs(self) -> dict[str, object]:
-        """Keyword arguments for :func:`ftws.compute` (degrees, as it expects)."""
-        physical = None if all(b is None for b in self.physical) else list(self.physical)
-        return {
-            "links": self.links,
-            "artificial": list(self.artificial),
-            "physical": physical,
-            "failures": self.failures,
-        }
-
-    def to_dict(self) -> dict[str, object]:
-        """Return the design as plain JSON data, tagged with its format and version."""
-        return {
-            "format": DESIGN_FORMAT,
-            "version": DESIGN_VERSION,
-            "links": list(self.links),
-            "artificial": [list(a) for a in self.artificial],
-            "physical": [None if b is None else list(b) for b in self.physical],
-            "failures": list(self.failures),
-        }
-
-    def to_json(self) -> str:
-        """Return the design as an indented JSON document."""
-        return json.dumps(self.to_dict(), indent=2) + "\n"
 
 
 def compute_design(design: Design) -> Workspace:

@@ -13,7 +13,7 @@ from ._helpers import FIG1
     ("call", "match"),
     [
         (lambda: gs.parameter_value(FIG1, "A4"), "parameter must be one of"),
-        (lambda: gs.with_parameter(FIG1, "L1", float("nan")), "value of L1 must be finite"),
+        (lambda: gs.with_parameter(FIG1, "L1", float("nan")), "value of L1 must be a finite"),
         (lambda: gs.sweep_grid(FIG1, "A3", 1), "count must be an integer >= 2"),
         (lambda: gs.AreaCurve(follow="B1"), "parameter must be one of"),
         (

@@ -1,21 +1,23 @@
-"""The design parameters a study runs over, as :func:`ftws.sweep` names them.
+"""The design parameters a study runs over: the core's :class:`ftws.sweeps.SweepParameter`.
 
 ``"A<k>"`` is the half-width of joint k's artificial range, ``"A<k>.lo"`` and
-``"A<k>.hi"`` one of its ends (degrees), ``"L<k>"`` a link length. Each name
-maps to a :class:`Parameter` (what it is, which joint); nothing parses the
-name's characters. Values are in degrees or link-length units.
+``"A<k>.hi"`` one of its ends (degrees), ``"L<k>"`` a link length. The one
+grammar and type of such a parameter is :class:`~ftws.sweeps.SweepParameter`
+(its value in a design, a design with a new value, its range); this module
+adds what the GUI needs on top: its names in the dropdown's order, the range
+of the GUI's controls, the parameter a drag changed, axis labels and curve
+families. Values are in degrees or link-length units.
 """
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass
-
 import numpy as np
 
 from ..names import JOINTS
+from ..robot import Design
+from ..sweeps import SWEEP_PARAMETERS, SweepParameter
 from .constants import ANGLE_RANGE_DEG, LINK_RANGE
-from .design import Design, with_artificial, with_link
+from .design import with_artificial
 
 __all__ = [
     "DEFAULT_PARAMETER",
@@ -39,66 +41,32 @@ SWEEP_POINTS = 73
 #: values are one point of a curve.
 VALUE_DIGITS = 9
 
-
-@dataclass(frozen=True)
-class Parameter:
-    """One parameter of a design.
-
-    Attributes
-    ----------
-    name : str
-        As :func:`ftws.sweep` spells it: ``"A3"``, ``"A3.lo"``, ``"A3.hi"``, ``"L2"``.
-    kind : {"half", "lo", "hi", "link"}
-        A range's half-width, its lower or upper end, or a link length.
-    joint : int
-        The joint (or link) it belongs to, from 1.
-    """
-
-    name: str
-    kind: str
-    joint: int
-
-    @property
-    def is_link(self) -> bool:
-        """Whether this is a link length (not an angle)."""
-        return self.kind == "link"
-
-
-_BY_NAME: dict[str, Parameter] = {
-    p.name: p
-    for p in (
-        *(Parameter(f"A{j}", "half", j) for j in JOINTS),
-        *(Parameter(f"A{j}.{end}", end, j) for j in JOINTS for end in ("lo", "hi")),
-        *(Parameter(f"L{j}", "link", j) for j in JOINTS),
-    )
-}
+#: The type of a study's parameter: the core's (one sweep-parameter type).
+Parameter = SweepParameter
 #: Every parameter name, in the order the GUI lists them.
-PARAMETERS: tuple[str, ...] = tuple(_BY_NAME)
+PARAMETERS: tuple[str, ...] = tuple(p.name for p in SWEEP_PARAMETERS)
 #: The parameter of the paper's Fig. 2 story, plotted before the user drags anything.
 DEFAULT_PARAMETER = "A3"
 
 
-def parameter(vary: object) -> Parameter:
-    """The :class:`Parameter` named ``vary``.
+def parameter(vary: object) -> SweepParameter:
+    """The :class:`~ftws.sweeps.SweepParameter` named ``vary``.
 
     Raises
     ------
     ValueError
-        For a name not in :data:`PARAMETERS` (the message lists them).
+        For a name that is not a parameter (the message lists them).
 
     Examples
     --------
     >>> parameter("A2.lo")
-    Parameter(name='A2.lo', kind='lo', joint=2)
+    SweepParameter(kind='A', joint=2, part='lo')
     >>> parameter("B3")
     Traceback (most recent call last):
     ...
-    ValueError: parameter must be one of A1, A2, A3, A1.lo, A1.hi, A2.lo, A2.hi, A3.lo, A3.hi, L1, L2, L3; got 'B3'
+    ValueError: parameter must be one of A1, A2, A3 (half-width), A1.lo ... A3.hi, L1, L2, L3; got 'B3'
     """  # noqa: E501
-    found = _BY_NAME.get(vary) if isinstance(vary, str) else None
-    if found is None:
-        raise ValueError(f"parameter must be one of {', '.join(PARAMETERS)}; got {vary!r}")
-    return found
+    return SweepParameter.parse(vary, "parameter")
 
 
 def parameter_value(design: Design, vary: str) -> float:
@@ -113,16 +81,7 @@ def parameter_value(design: Design, vary: str) -> float:
     >>> parameter_value(d, "A3"), parameter_value(d, "L2")
     (150.0, 2.0)
     """
-    p = parameter(vary)
-    k = p.joint - 1
-    if p.is_link:
-        return float(design.links[k])
-    lo, hi = design.artificial[k]
-    if p.kind == "lo":
-        return float(lo)
-    if p.kind == "hi":
-        return float(hi)
-    return float(hi - lo) / 2.0
+    return parameter(vary).value(design)
 
 
 def with_parameter(design: Design, vary: str, value: float) -> Design:
@@ -139,15 +98,7 @@ def with_parameter(design: Design, vary: str, value: float) -> Design:
     >>> with_parameter(d, "A3.lo", -20).artificial[2]
     (-20.0, 150.0)
     """
-    p = parameter(vary)
-    value = float(value)
-    if not math.isfinite(value):
-        raise ValueError(f"value of {vary} must be finite, got {value!r}")
-    if p.is_link:
-        return with_link(design, p.joint, value)
-    lo, hi = design.artificial[p.joint - 1]
-    limits = {"lo": (value, hi), "hi": (lo, value), "half": (-value, value)}[p.kind]
-    return with_artificial(design, p.joint, limits)
+    return parameter(vary).with_value(design, value)
 
 
 def changed_parameter(before: Design, after: Design) -> str | None:
@@ -206,18 +157,7 @@ def parameter_range(design: Design, vary: str) -> tuple[float, float]:
     >>> parameter_range(d, "A3.lo")
     (-180.0, 150.0)
     """
-    p = parameter(vary)
-    if p.is_link:
-        return (float(LINK_RANGE[0]), float(LINK_RANGE[1]))
-    k = p.joint - 1
-    phys = design.physical[k]
-    b_lo, b_hi = ANGLE_RANGE_DEG if phys is None else phys
-    lo, hi = design.artificial[k]
-    if p.kind == "lo":
-        return (float(b_lo), float(hi))
-    if p.kind == "hi":
-        return (float(lo), float(b_hi))
-    return (0.0, float(max(0.0, min(-b_lo, b_hi))))
+    return parameter(vary).range(design, link_range=LINK_RANGE, angle_range=ANGLE_RANGE_DEG)
 
 
 def sweep_grid(design: Design, vary: str, count: int = SWEEP_POINTS) -> list[float]:
@@ -244,11 +184,11 @@ def parameter_label(vary: str) -> str:
     ('A3 half-width a (limits ±a, °)', 'link length l1')
     """
     p = parameter(vary)
-    if p.is_link:
+    if p.kind == "L":
         return f"link length l{p.joint}"
-    if p.kind == "lo":
+    if p.part == "lo":
         return f"A{p.joint} lower limit (°)"
-    if p.kind == "hi":
+    if p.part == "hi":
         return f"A{p.joint} upper limit (°)"
     return f"A{p.joint} half-width a (limits ±a, °)"
 
@@ -266,7 +206,7 @@ def family(design: Design, vary: str) -> Design:
     ((20.0, 20.0), (0.0, 2.0, 1.0))
     """
     p = parameter(vary)
-    if p.kind == "half":
+    if p.part == "half":
         lo, hi = design.artificial[p.joint - 1]
         centre = (lo + hi) / 2.0
         return with_artificial(design, p.joint, (centre, centre))

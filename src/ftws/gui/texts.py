@@ -303,7 +303,7 @@ def curve_summary(curve: AreaCurve, design: Design, area: float, pieces: int) ->
     **A3 = 90.0°**: WF 4.9000 in 2 pieces
     Peak so far 5.2900 at 100.0° (1 piece) · 2 → 1 pieces between 90.0° and 100.0°
     """
-    unit = "" if parameter(curve.vary).is_link else "°"
+    unit = "" if parameter(curve.vary).kind == "L" else "°"
     value = parameter_value(design, curve.vary)
     name = curve.vary.replace(".lo", " lo").replace(".hi", " hi")
     head = f"**{name} = {value:.1f}{unit}**: WF {area:.4f} in {_pieces(pieces)}"

@@ -18,7 +18,7 @@ import math
 import numpy as np
 
 import ftws
-from ftws.inspector import manifold_segments
+from ftws.gui import manifold_segments
 
 LINKS = (1.0, 2.0, 1.0)
 ARTIFICIAL = [(-11, 11), (-100, 100), (-150, 150)]

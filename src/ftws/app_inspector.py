@@ -13,11 +13,11 @@ drawn locked there and then moves, animated, to the post-failure
 configuration that reaches the point (or the closest one, when none does).
 The arm itself is posed with joint sliders inside the artificial limits, or
 by dragging the end-effector handle, which follows the inverse kinematics
-(:func:`ftws.inspector.ik_follow`).
+(:func:`ftws.whatif.ik_follow`).
 
-The computation and the rules are :mod:`ftws.gui.inspection`; the geometry
-comes from :mod:`ftws.inspector` and :mod:`ftws.selfmotion`. This module
-reads handles, calls them and writes handles and scene nodes.
+The computation and the rules are :mod:`ftws.gui.inspection`; the cube's
+geometry comes from :mod:`ftws.gui.cube` and :mod:`ftws.selfmotion`. This
+module reads handles, calls them and writes handles and scene nodes.
 """
 
 from __future__ import annotations
@@ -31,10 +31,10 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from . import inspector as ins
 from .angles import wrap_angle
 from .gui import style, texts
 from .gui.constants import ANGLE_STEP_DEG
+from .gui.cube import box_segments, lock_plane
 from .gui.design import arm_q_deg
 from .gui.frame import Frame, arm_points
 from .gui.inspection import (
@@ -64,6 +64,7 @@ from .gui.session import SessionInterface
 from .gui.worker import LatestWorker
 from .names import JOINTS, N_JOINTS
 from .robot import JointLimits
+from .whatif import ik_follow
 
 __all__ = ["InspectorPanel"]
 
@@ -226,7 +227,7 @@ class InspectorPanel:
             design = self.session.design
             limits = artificial_limits(design)
             start, _ = clamp_pose_deg(design, self.pose_deg)
-            q, reached = ins.ik_follow(design.links, limits, start, np.asarray(target))
+            q, reached = ik_follow(design.links, limits, start, np.asarray(target))
             self.set_pose(np.degrees(q).tolist(), "" if reached else texts.HANDLE_UNREACHABLE)
             return bool(reached)
 
@@ -451,7 +452,7 @@ class InspectorPanel:
                 ("/joint_space/C_B", phys, style.CUBE_CB_RGB, style.CUBE_CB_PX),
                 ("/joint_space/C_A", list(robot.artificial), style.CUBE_CA_RGB, style.CUBE_CA_PX),
             ):
-                self._lines(name, cube.to_scene(ins.box_segments(limits)), rgb, px)
+                self._lines(name, cube.to_scene(box_segments(limits)), rgb, px)
             axes, labels = cube_axes(cube)
             self._lines("/joint_space/axes", axes, style.POSE_RGB, style.CUBE_AXES_PX)
             for label in labels:
@@ -474,7 +475,7 @@ class InspectorPanel:
                 self.nodes.pop(name).remove()
         what = view.what_if
         if what is not None:
-            verts, faces = ins.lock_plane(what.joint, what.lock)
+            verts, faces = lock_plane(what.joint, what.lock)
             self.nodes["/joint_space/lock_plane"] = scene.add_mesh_simple(
                 "/joint_space/lock_plane",
                 cube.to_scene(verts),

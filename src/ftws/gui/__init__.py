@@ -20,6 +20,7 @@ write handles. One job per module:
 - :mod:`~ftws.gui.studies`: the WF-area curve and its plot layout;
 - :mod:`~ftws.gui.jobs`: the Sweep and Optimise background jobs;
 - :mod:`~ftws.gui.inspection`: the point inspector's computation and rules;
+- :mod:`~ftws.gui.cube`: the joint-space cube's geometry (radians);
 - :mod:`~ftws.gui.session`: the interface through which panels use their session.
 
 Every public name of these modules is also importable from ``ftws.gui`` itself.
@@ -41,6 +42,13 @@ from .constants import (
     MAX_SEED,
     RAY_PARALLEL_TOL,
     REACH_TOL,
+)
+from .cube import (
+    box_segments,
+    covered_intervals,
+    interval_pieces,
+    lock_plane,
+    manifold_segments,
 )
 from .design import (
     Design,
@@ -140,6 +148,10 @@ from .style import (
     ARM_RGB,
     AXIS_PX,
     AXIS_RGB,
+    BAR_COVERED_COLOR,
+    BAR_OUTLINE_COLOR,
+    BAR_TRACK_COLOR,
+    BAR_UNCOVERED_COLOR,
     CANDIDATES_LAYER,
     CUBE_AXES_PX,
     CUBE_BOX_PX,
@@ -209,12 +221,14 @@ from .texts import (
     plot_title,
     point_heading,
     preset_note,
+    projection_bars_html,
     readout_markdown,
     ready_status,
     status_markdown,
     sweep_ended,
     sweep_started,
     verdict_heading,
+    verdict_markdown,
 )
 from .worker import LatestWorker, WorkerStats, percentile
 
@@ -234,9 +248,14 @@ __all__ = [
     "artificial_limits",
     "AXIS_PX",
     "AXIS_RGB",
+    "BAR_COVERED_COLOR",
+    "BAR_OUTLINE_COLOR",
+    "BAR_TRACK_COLOR",
+    "BAR_UNCOVERED_COLOR",
     "BASE_ASPECT",
     "BASE_SIZE",
     "BASE_Z",
+    "box_segments",
     "build_frame",
     "build_inspection",
     "BUSY_DELAY_S",
@@ -251,6 +270,7 @@ __all__ = [
     "clamp_design",
     "clamp_pose_deg",
     "compute_design",
+    "covered_intervals",
     "cube_axes",
     "CUBE_AXES_PX",
     "CUBE_BOX_PX",
@@ -302,6 +322,7 @@ __all__ = [
     "Inspection",
     "InspectionRequest",
     "INSPECTOR_PROMPT",
+    "interval_pieces",
     "invalid_design",
     "job_failed",
     "joint_from_label",
@@ -325,11 +346,13 @@ __all__ = [
     "LINK_TYPED_STEP",
     "load_failed",
     "loaded_note",
+    "lock_plane",
     "LOCK_PLANE_OPACITY",
     "lock_range",
     "LOCK_RGB",
     "LOCKED_JOINT_SIZE",
     "LOCKED_JOINT_Z",
+    "manifold_segments",
     "MARKER_PX",
     "MARKER_RGB",
     "MARKER_SIZE",
@@ -374,6 +397,7 @@ __all__ = [
     "POST_RGB",
     "preset_note",
     "PRESETS",
+    "projection_bars_html",
     "RAY_PARALLEL_TOL",
     "REACH_TOL",
     "readout_markdown",
@@ -400,6 +424,7 @@ __all__ = [
     "uplot_layout",
     "VALUE_DIGITS",
     "verdict_heading",
+    "verdict_markdown",
     "VIEWS",
     "WF_COLOR",
     "what_if_path",

@@ -18,15 +18,16 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from .. import inspector as ins
 from ..kinematics import forward_kinematics
 from ..names import JOINTS, post_failure_region
-from ..robot import JointLimits
+from ..robot import Design, JointLimits
 from ..selfmotion import SelfMotionManifold, preimage
+from ..whatif import WhatIf, clamp_pose, interpolate, what_if
 from ..workspace import Verdict, Workspace
 from .constants import ANGLE_STEP_DEG
-from .design import Design
+from .cube import covered_intervals, manifold_segments
 from .layout import HANDLE_Z, CubeFrame
+from .texts import projection_bars_html, verdict_markdown
 
 __all__ = [
     "ANIMATION_FRAMES",
@@ -69,9 +70,9 @@ class Inspection:
     inside : ndarray of bool, shape (M,)
         Which segments lie inside ``C_A``.
     markdown : str
-        The verdicts, from :func:`ftws.inspector.verdict_markdown`.
+        The verdicts, from :func:`ftws.gui.texts.verdict_markdown`.
     bars_html : str
-        Projection bars, from :func:`ftws.inspector.projection_bars_html`.
+        Projection bars, from :func:`ftws.gui.texts.projection_bars_html`.
     what_if : WhatIf or None
         The failure what-if for the chosen joint and lock angle (None when no
         joint may fail).
@@ -85,7 +86,7 @@ class Inspection:
     inside: npt.NDArray[np.bool_]
     markdown: str
     bars_html: str
-    what_if: ins.WhatIf | None
+    what_if: WhatIf | None
 
 
 @dataclass(frozen=True, eq=False)
@@ -109,10 +110,6 @@ class InspectionRequest:
     pose: tuple[float, float, float]
     joint: int | None
     lock: float
-
-
-def _artificial_deg(ws: Workspace) -> list[tuple[float, float]]:
-    return [(math.degrees(a.lower), math.degrees(a.upper)) for a in ws.robot.artificial]
 
 
 def build_inspection(
@@ -148,16 +145,16 @@ def build_inspection(
     robot = ws.robot
     manifolds = preimage(robot.links, point, physical=list(robot.physical))
     verdicts = ws.explain(point)
-    segments, inside = ins.manifold_segments(manifolds, robot.artificial, links=robot.links)
-    covered = [ins.covered_intervals(manifolds, j) for j in JOINTS]
+    segments, inside = manifold_segments(manifolds, robot.artificial, links=robot.links)
+    covered = [covered_intervals(manifolds, j) for j in JOINTS]
     uncovered = [
-        list(verdicts[post_failure_region(j)].uncovered) if j in robot.failures else []
+        list(verdicts[post_failure_region(j)].uncovered_locks) if j in robot.failures else []
         for j in JOINTS
     ]
-    bars = ins.projection_bars_html(_artificial_deg(ws), covered, uncovered, robot.failures)
+    bars = projection_bars_html(robot.artificial, covered, uncovered, robot.failures)
     what = None
     if joint is not None:
-        what = ins.what_if(robot, point, joint, lock, np.asarray(pose, dtype=float))
+        what = what_if(robot, point, joint, lock, np.asarray(pose, dtype=float))
     return Inspection(
         point=(float(point[0]), float(point[1])),
         workspace=ws,
@@ -165,7 +162,7 @@ def build_inspection(
         verdicts=verdicts,
         segments=segments,
         inside=inside,
-        markdown=ins.verdict_markdown(verdicts, robot.failures),
+        markdown=verdict_markdown(verdicts, robot.failures),
         bars_html=bars,
         what_if=what,
     )
@@ -224,7 +221,7 @@ def clamp_pose_deg(
     >>> clamp_pose_deg(d, (50, -120, 0))[1]
     (11.0, -100.0, 0.0)
     """
-    q = ins.clamp_pose(np.deg2rad(np.asarray(pose_deg, dtype=float)), artificial_limits(design))
+    q = clamp_pose(np.deg2rad(np.asarray(pose_deg, dtype=float)), artificial_limits(design))
     a, b, c = (float(v) for v in np.degrees(q))
     return q, (a, b, c)
 
@@ -241,14 +238,14 @@ def tool_position(links: Sequence[float], q: npt.ArrayLike) -> tuple[float, floa
     return (float(xy[0]), float(xy[1]), HANDLE_Z * float(sum(links)))
 
 
-def what_if_path(what: ins.WhatIf) -> npt.NDArray[np.float64] | None:
+def what_if_path(what: WhatIf) -> npt.NDArray[np.float64] | None:
     """The configurations of the what-if animation, locked pose to post-failure pose.
 
     ``None`` when no post-failure configuration reaches the point's neighbourhood.
     """
     if what.post_q is None:
         return None
-    return ins.interpolate(what.locked_q, what.post_q, ANIMATION_FRAMES)
+    return interpolate(what.locked_q, what.post_q, ANIMATION_FRAMES)
 
 
 @dataclass(frozen=True)

@@ -21,6 +21,10 @@ __all__ = [
     "ARM_RGB",
     "AXIS_PX",
     "AXIS_RGB",
+    "BAR_COVERED_COLOR",
+    "BAR_OUTLINE_COLOR",
+    "BAR_TRACK_COLOR",
+    "BAR_UNCOVERED_COLOR",
     "CANDIDATES_LAYER",
     "CUBE_AXES_PX",
     "CUBE_BOX_PX",
@@ -151,6 +155,15 @@ CUBE_POSE_SIZE = 0.045
 CUBE_POST_SIZE = 0.05
 #: Scale of the cube's labels.
 CUBE_LABEL_SCALE = 0.9
+
+# -- the inspector's projection bars ---------------------------------------------------
+
+#: The bar's track, the covered projection (green), the uncovered lock angles
+#: (red) and the outline of A_i.
+BAR_TRACK_COLOR = "#e6e6e6"
+BAR_COVERED_COLOR = "#2ca02c"
+BAR_UNCOVERED_COLOR = "#d62728"
+BAR_OUTLINE_COLOR = "#222222"
 
 # -- the design-studies plot -----------------------------------------------------------
 

@@ -60,8 +60,8 @@ def test_point_outside_wf_lists_defeating_lock_and_closest_point(session) -> Non
     assert not ws.contains("WF", [OUTSIDE_WF])[0]
     view = _inspect(session, OUTSIDE_WF)
     assert not view.verdicts["W3"].member and not view.verdicts["WF"].member
-    lo, hi = view.verdicts["W3"].uncovered[0]
-    view = _inspect(session, OUTSIDE_WF, joint=3, lock=(lo + hi) / 2)
+    lo, hi = view.verdicts["W3"].uncovered_locks[0]  # radians; the lock slider speaks degrees
+    view = _inspect(session, OUTSIDE_WF, joint=3, lock=math.degrees((lo + hi) / 2))
     what = view.what_if
     assert what is not None and what.joint == 3 and not what.reached
     assert what.distance > 0 and "closest" in session.inspector.gui_what_if.content

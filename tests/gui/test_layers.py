@@ -61,33 +61,28 @@ def test_layer_cache_keys_on_the_region_key(monkeypatch) -> None:
     clear_cache()  # the engine rebuilds equal regions as new objects
     calls = _count_meshes(monkeypatch)
     second = gs.build_frame(gs.UpdateRequest(FIG1), cache)
-    # Drawing data are shared exactly between regions of one region_key: the
-    # identity of the Region today, its stable ``key`` once regions carry one.
-    rebuilt = [
-        gs.region_key(first.workspace.regions[n]) != gs.region_key(second.workspace.regions[n])
-        for n in ftws.REGION_NAMES
-    ]
-    assert len(calls) == sum(rebuilt)
-    for name, new in zip(ftws.REGION_NAMES, rebuilt):
-        assert (second.layers[name] is first.layers[name]) is not new
+    # Drawing data are shared between regions of one region_key, the engine's
+    # stable Region.key: new Region objects of equal inputs mesh nothing again.
+    for name in ftws.REGION_NAMES:
+        assert second.workspace.regions[name] is not first.workspace.regions[name]
+        assert gs.region_key(second.workspace.regions[name]) == first.workspace.regions[name].key
+        assert second.layers[name] is first.layers[name]
+    assert calls == []
+    third = gs.build_frame(gs.UpdateRequest(a3(120.0)), cache)  # new W0, W3 and WF
+    assert len(calls) == 3 and third.layers["W1"] is first.layers["W1"]
     assert len(cache) == 5  # max_regions: older entries were evicted
     with pytest.raises(ValueError, match="max_regions must be >= 1, got 0"):
         gs.LayerCache(max_regions=0)
 
 
-def test_region_key_is_the_regions_key_or_else_its_identity() -> None:
-    class Plain:
-        pass
-
-    class Keyed:
-        def __init__(self, key: object) -> None:
-            self.key = key
-
-    a, b = Plain(), Plain()
-    assert gs.region_key(a) == gs.region_key(a) and hash(gs.region_key(a)) == hash(gs.region_key(a))
-    assert gs.region_key(a) != gs.region_key(b)  # equal content, other object
-    assert gs.region_key(Keyed(("W0", 1.0))) == gs.region_key(Keyed(("W0", 1.0)))
-    assert gs.region_key(Keyed(("W0", 1.0))) != gs.region_key(Keyed(("W0", 2.0)))
+def test_region_key_is_the_regions_key() -> None:
+    ws = ftws.compute(**FIG1.compute_kwargs())
+    for name in ftws.REGION_NAMES:
+        assert gs.region_key(ws.regions[name]) is ws.regions[name].key
+    # Keys of different inputs differ (W3 depends on A3, W1 does not).
+    other = ftws.compute(**a3(120.0).compute_kwargs())
+    assert gs.region_key(other.regions["W3"]) != gs.region_key(ws.regions["W3"])
+    assert gs.region_key(other.regions["W1"]) == gs.region_key(ws.regions["W1"])
 
 
 def test_candidate_segments_are_reused_while_w0_to_w3_are_unchanged() -> None:

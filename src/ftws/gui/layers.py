@@ -49,40 +49,26 @@ class Layer:
     segments: npt.NDArray[np.float32]
 
 
-class _Identity:
-    """A region's identity as a hashable key; holding the region keeps its ``id`` unique."""
-
-    __slots__ = ("region",)
-
-    def __init__(self, region: object) -> None:
-        self.region = region
-
-    def __hash__(self) -> int:
-        return id(self.region)
-
-    def __eq__(self, other: object) -> bool:
-        return isinstance(other, _Identity) and other.region is self.region
-
-
 def region_key(region: Region) -> Hashable:
-    """The key :class:`LayerCache` stores a region's drawing data under.
+    """The key :class:`LayerCache` stores a region's drawing data under: ``region.key``.
 
     This is the one place the GUI states the contract it relies on: two
-    regions with the same key have the same drawing data. A region's stable
-    ``key`` attribute (the inputs it depends on) is used when it has one;
-    otherwise its identity, since the engine's cache hands back the same
-    object while the inputs are unchanged. Once every ``Region`` carries a
-    ``key``, this function becomes ``return region.key``.
+    regions with the same key have the same drawing data. The engine sets
+    :attr:`ftws.regions.Region.key` to the inputs a region depends on (for
+    the regions of :func:`ftws.compute`, the engine cache's key), so equal
+    keys mean equal regions even when the engine built them again.
 
     Examples
     --------
-    >>> class Plain: ...
-    >>> a, b = Plain(), Plain()
-    >>> region_key(a) == region_key(a), region_key(a) == region_key(b)
-    (True, False)
+    >>> from ftws import compute
+    >>> from ftws.workspace import clear_cache
+    >>> a = compute((1, 2, 1), [(-11, 11), (-100, 100), (-150, 150)]).regions["W1"]
+    >>> clear_cache()
+    >>> b = compute((1, 2, 1), [(-11, 11), (-100, 100), (-90, 90)]).regions["W1"]  # W1 ignores A3
+    >>> a is b, region_key(a) == region_key(b)
+    (False, True)
     """
-    key = getattr(region, "key", None)
-    return _Identity(region) if key is None else key
+    return region.key
 
 
 class LayerCache:

@@ -16,7 +16,7 @@ the push. ``--stub`` also runs the worker with a sink that only stores the
 frames, to separate the compute from the cost of building the messages
 (``--stub-only`` runs just that). The load average is printed with each run:
 other processes on the machine lengthen every figure. The fill meshes use
-``mapbox-earcut`` when it is importable (about 3 ms less per A3 update).
+``mapbox-earcut`` (about 3 ms less per A3 update than constrained Delaunay).
 
 Run: ``.venv/bin/python benchmarks/bench_gui.py [--drag a3|link|both] [--rate 50]
 [--seconds 10] [--stub | --stub-only]``
@@ -25,7 +25,6 @@ Run: ``.venv/bin/python benchmarks/bench_gui.py [--drag a3|link|both] [--rate 50
 from __future__ import annotations
 
 import argparse
-import importlib.util
 import os
 import socket
 import time
@@ -202,8 +201,7 @@ def _report(
     frames: list[tuple[float, float]],
 ) -> None:
     ms = 1e3
-    mesher = "earcut" if importlib.util.find_spec("mapbox_earcut") else "constrained Delaunay"
-    print(f"  fill meshes by {mesher} (ftws.gui.meshes.mesh_from_geometry, method='auto')")
+    print("  fill meshes by earcut (ftws.gui.meshes.mesh_from_geometry, method='auto')")
     print(
         f"  load average {load:.2f} at the start ({os.cpu_count()} cores); process CPU "
         f"{ms * cpu / max(1, stats.computations):.1f} ms per update (less sensitive to load)"

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import importlib.util
-
 import numpy as np
 import pytest
 import shapely
@@ -12,7 +10,6 @@ from hypothesis import strategies as st
 
 import ftws
 from ftws import gui as gs
-from ftws.gui import meshes
 
 from ._helpers import angle_range
 
@@ -23,14 +20,8 @@ def _mesh_area(vertices: np.ndarray, faces: np.ndarray) -> np.ndarray:
     return 0.5 * (ab[:, 0] * ac[:, 1] - ab[:, 1] * ac[:, 0])
 
 
-# Both triangulators; earcut only where the optional mapbox-earcut is installed.
-_HAS_EARCUT = importlib.util.find_spec("mapbox_earcut") is not None
-MESH_METHODS = [
-    "delaunay",
-    pytest.param(
-        "earcut", marks=pytest.mark.skipif(not _HAS_EARCUT, reason="mapbox-earcut missing")
-    ),
-]
+# Both triangulators (mapbox-earcut is a dependency).
+MESH_METHODS = ["delaunay", "earcut"]
 
 
 @pytest.mark.parametrize("method", MESH_METHODS)
@@ -91,13 +82,13 @@ def test_mesh_of_an_empty_region_is_empty(method: str) -> None:
     assert vertices.shape == (0, 3) and faces.shape == (0, 3)
 
 
-def test_mesh_method_is_checked(monkeypatch) -> None:
+def test_mesh_method_is_checked() -> None:
     with pytest.raises(ValueError, match="method must be one of 'auto', 'earcut', 'delaunay'"):
         gs.mesh_from_geometry(shapely.box(0, 0, 1, 1), method="fan")
-    monkeypatch.setattr(meshes, "_earcut", None)  # as without mapbox-earcut
-    with pytest.raises(ImportError, match="needs the mapbox-earcut package"):
-        gs.mesh_from_geometry(shapely.box(0, 0, 1, 1), method="earcut")
-    assert gs.mesh_from_geometry(shapely.box(0, 0, 1, 1))[1].shape == (2, 3)  # auto: Delaunay
+    # "auto" is earcut (a hard dependency): the same triangles.
+    square = shapely.box(0, 0, 1, 1)
+    for a, b in zip(gs.mesh_from_geometry(square), gs.mesh_from_geometry(square, method="earcut")):
+        np.testing.assert_array_equal(a, b)
 
 
 def test_segments_follow_the_polylines() -> None:

@@ -12,17 +12,11 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from types import ModuleType
 
+import mapbox_earcut
 import numpy as np
 import numpy.typing as npt
 import shapely
-
-_earcut: ModuleType | None
-try:  # optional: a faster triangulator for the fill meshes (see mesh_from_geometry)
-    import mapbox_earcut as _earcut
-except ImportError:
-    _earcut = None
 
 __all__ = [
     "MESH_METHODS",
@@ -63,10 +57,10 @@ def mesh_from_geometry(
     z : float
         Height of every vertex.
     method : {"auto", "earcut", "delaunay"}
-        ``"delaunay"``: shapely's constrained Delaunay triangulation (GEOS).
-        ``"earcut"``: ear clipping by the optional ``mapbox-earcut`` package,
-        about ten times faster (a mesh only fills, so its triangles' shape
-        does not matter). ``"auto"``: earcut when it is installed.
+        ``"earcut"`` (and ``"auto"``, the default): ear clipping by
+        ``mapbox-earcut``, about ten times faster than ``"delaunay"``,
+        shapely's constrained Delaunay triangulation (GEOS); a mesh only
+        fills, so its triangles' shape does not matter.
 
     Returns
     -------
@@ -77,8 +71,6 @@ def mesh_from_geometry(
     ------
     ValueError
         For an unknown ``method``.
-    ImportError
-        For ``method="earcut"`` without ``mapbox-earcut``.
 
     Examples
     --------
@@ -95,11 +87,9 @@ def mesh_from_geometry(
     if method not in MESH_METHODS:
         valid = ", ".join(repr(m) for m in MESH_METHODS)
         raise ValueError(f"method must be one of {valid}, got {method!r}")
-    if method == "earcut" and _earcut is None:
-        raise ImportError("method='earcut' needs the mapbox-earcut package")
     if geometry.is_empty:
         return _empty_mesh()
-    if method == "delaunay" or _earcut is None:
+    if method == "delaunay":
         xy, faces = _delaunay_mesh(geometry)
     else:
         xy, faces = _earcut_mesh(geometry)
@@ -133,14 +123,13 @@ def _earcut_mesh(
     geometry: shapely.Geometry,
 ) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.intp]]:
     """Vertices ``(V, 2)`` and faces ``(F, 3)`` by ear clipping (``mapbox-earcut``)."""
-    assert _earcut is not None
     xy, faces, offset = [], [], 0
     for polygon in shapely.get_parts(geometry):
         # Exterior first, then the holes; earcut wants open rings and their ends.
         rings = [shapely.get_coordinates(r)[:-1] for r in shapely.get_rings(polygon)]
         points = np.concatenate(rings)
         ends = np.cumsum([len(r) for r in rings]).astype(np.uint32)
-        triangles = _earcut.triangulate_float64(points, ends).reshape(-1, 3)
+        triangles = mapbox_earcut.triangulate_float64(points, ends).reshape(-1, 3)
         xy.append(points)
         faces.append(triangles.astype(np.intp) + offset)
         offset += len(points)

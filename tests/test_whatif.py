@@ -340,7 +340,7 @@ def test_deprecated_inspector_module_re_exports_with_a_warning() -> None:
         old = ftws.inspector.covered_intervals([m], 1)
     new = ftws.gui.cube.covered_intervals([m], 1)
     assert old == [(math.degrees(a), math.degrees(b)) for a, b in new]
-    with pytest.warns(DeprecationWarning, match="ftws.gui.texts.projection_bars_html"):
+    with pytest.warns(DeprecationWarning, match="ftws.gui.inspector_texts.projection_bars_html"):
         html = ftws.inspector.projection_bars_html(
             [(-11, 11), (-100, 100), (-150, 150)], [[], [], []], [[], [], [(-150, -97.3)]], (3,)
         )

@@ -6,7 +6,7 @@
 - The joint-space cube's geometry is the GUI's, in radians, in
   :mod:`ftws.gui.cube` (``manifold_segments``, ``box_segments``,
   ``lock_plane``, ``covered_intervals``).
-- The inspector's texts are :mod:`ftws.gui.texts` (``verdict_markdown``,
+- The inspector's texts are :mod:`ftws.gui.inspector_texts` (``verdict_markdown``,
   ``projection_bars_html``, whose inputs are now in radians).
 
 Every name imported from here still works and raises a ``DeprecationWarning``
@@ -55,7 +55,7 @@ _MOVED = {
     "box_segments": "ftws.gui.cube",
     "lock_plane": "ftws.gui.cube",
     "manifold_segments": "ftws.gui.cube",
-    "verdict_markdown": "ftws.gui.texts",
+    "verdict_markdown": "ftws.gui.inspector_texts",
 }
 
 Intervals = Sequence[Sequence[Sequence[float]]]
@@ -75,7 +75,7 @@ def _projection_bars_html_deg(
     failures: Sequence[int],
 ) -> str:
     """The old ``projection_bars_html``: every interval in degrees."""
-    from .gui.texts import projection_bars_html
+    from .gui.inspector_texts import projection_bars_html
 
     def radians(rows: Sequence[Sequence[float]]) -> list[tuple[float, float]]:
         return [(math.radians(lo), math.radians(hi)) for lo, hi in rows]
@@ -91,7 +91,7 @@ def _projection_bars_html_deg(
 #: The names whose interface stays the old one (degrees) here.
 _DEGREE_INTERFACES = {
     "covered_intervals": ("ftws.gui.cube", _covered_intervals_deg),
-    "projection_bars_html": ("ftws.gui.texts", _projection_bars_html_deg),
+    "projection_bars_html": ("ftws.gui.inspector_texts", _projection_bars_html_deg),
 }
 
 

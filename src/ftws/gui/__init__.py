@@ -15,7 +15,9 @@ write handles. One job per module:
 - :mod:`~ftws.gui.meshes`: regions into fill meshes and line segments;
 - :mod:`~ftws.gui.style`: colours, line widths and point sizes;
 - :mod:`~ftws.gui.layout`: camera fit, layer heights, grid and joint-space cube placement;
-- :mod:`~ftws.gui.texts`: every markdown and HTML text the GUI shows;
+- :mod:`~ftws.gui.texts`: every markdown and HTML text the GUI shows, but the inspector's
+  verdict lines and projection bars, which are :mod:`~ftws.gui.inspector_texts`;
+- :mod:`~ftws.gui.tolerance_map`: the tolerance-map layer (cells by failures survived);
 - :mod:`~ftws.gui.parameters`: the parameters a study runs over (A3, A3.lo, L2, ...);
 - :mod:`~ftws.gui.studies`: the WF-area curve and its plot layout;
 - :mod:`~ftws.gui.jobs`: the Sweep and Optimise background jobs;
@@ -35,6 +37,8 @@ from .constants import (
     DEFAULT_PHYSICAL_DEG,
     DESIGN_FORMAT,
     DESIGN_VERSION,
+    FAILURE_PROBABILITY,
+    FAILURE_PROBABILITY_STEP,
     LINK_RANGE,
     LINK_STEP,
     LINK_TYPED_STEP,
@@ -82,6 +86,7 @@ from .inspection import (
     tool_position,
     what_if_path,
 )
+from .inspector_texts import projection_bars_html, verdict_markdown
 from .jobs import OptimiseJob, OptimiseOptions, SweepJob, design_from_result, optimise_kwargs
 from .layers import Layer, LayerCache, region_key
 from .layout import (
@@ -202,7 +207,9 @@ from .texts import (
     READOUT_PENDING,
     STARTING,
     STUDIES_PROMPT,
+    TOLERANCE_OFF,
     curve_summary,
+    geojson_failed,
     inspect_failed,
     invalid_design,
     job_failed,
@@ -221,14 +228,22 @@ from .texts import (
     plot_title,
     point_heading,
     preset_note,
-    projection_bars_html,
     readout_markdown,
     ready_status,
     status_markdown,
+    survival_markdown,
     sweep_ended,
     sweep_started,
+    tolerance_legend,
+    tolerance_readout,
     verdict_heading,
-    verdict_markdown,
+)
+from .tolerance_map import (
+    PointSurvival,
+    ToleranceLayer,
+    point_survival,
+    probability_error,
+    tolerance_layer,
 )
 from .worker import LatestWorker, WorkerStats, percentile
 
@@ -300,11 +315,14 @@ __all__ = [
     "design_from_result",
     "DESIGN_VERSION",
     "EDGE_LIFT",
+    "FAILURE_PROBABILITY",
+    "FAILURE_PROBABILITY_STEP",
     "family",
     "FIT_MARGIN",
     "FOLLOW",
     "FOV_RAD",
     "Frame",
+    "geojson_failed",
     "GRID_CELL",
     "GRID_CELL_RGB",
     "grid_extent",
@@ -393,10 +411,13 @@ __all__ = [
     "plot_title",
     "point_heading",
     "POINT_PROMPT",
+    "point_survival",
+    "PointSurvival",
     "POSE_RGB",
     "POST_RGB",
     "preset_note",
     "PRESETS",
+    "probability_error",
     "projection_bars_html",
     "RAY_PARALLEL_TOL",
     "REACH_TOL",
@@ -412,6 +433,7 @@ __all__ = [
     "STARTING",
     "status_markdown",
     "STUDIES_PROMPT",
+    "survival_markdown",
     "sweep_ended",
     "sweep_grid",
     "SWEEP_POINTS",
@@ -419,6 +441,11 @@ __all__ = [
     "SweepJob",
     "TICK_LABEL_SCALE",
     "TICK_OFFSET",
+    "tolerance_layer",
+    "tolerance_legend",
+    "TOLERANCE_OFF",
+    "tolerance_readout",
+    "ToleranceLayer",
     "tool_position",
     "UpdateRequest",
     "uplot_layout",

@@ -17,6 +17,8 @@ __all__ = [
     "DEFAULT_PHYSICAL_DEG",
     "DESIGN_FORMAT",
     "DESIGN_VERSION",
+    "FAILURE_PROBABILITY",
+    "FAILURE_PROBABILITY_STEP",
     "LINK_RANGE",
     "LINK_STEP",
     "LINK_TYPED_STEP",
@@ -50,3 +52,8 @@ REACH_TOL = 1e-9
 MAX_GENERATIONS = 60
 #: Largest seed the Optimise box accepts (a 31-bit integer).
 MAX_SEED = 2**31 - 1
+#: Each joint's failure probability before the user types one (equal: every
+#: joint of F is then equally likely to be the one that fails).
+FAILURE_PROBABILITY = (0.01, 0.01, 0.01)
+#: Step of the failure-probability boxes.
+FAILURE_PROBABILITY_STEP = 0.001

@@ -18,9 +18,11 @@ import numpy.typing as npt
 from ..kinematics import joint_positions
 from ..names import POST_FAILURE, PRE_FAILURE, REGION_NAMES
 from ..workspace import Workspace
+from .constants import FAILURE_PROBABILITY
 from .design import Design, arm_q_deg, compute_design
 from .layers import Layer, LayerCache
-from .texts import readout_markdown
+from .texts import readout_markdown, tolerance_readout
+from .tolerance_map import ToleranceLayer
 
 __all__ = ["CANDIDATE_REGIONS", "Frame", "UpdateRequest", "arm_points", "build_frame"]
 
@@ -40,11 +42,18 @@ class UpdateRequest:
         Shown in the status line with the result (e.g. what was clamped).
     candidates : bool
         Also convert the candidate arcs (only needed while they are shown).
+    tolerance : bool
+        Also build the tolerance-map layer and its readout (only while it is shown).
+    failure_probability : tuple of 3 float
+        Each joint's failure probability, as typed (checked when used: the
+        readout then says what is wrong).
     """
 
     design: Design
     note: str = ""
     candidates: bool = True
+    tolerance: bool = False
+    failure_probability: tuple[float, float, float] = FAILURE_PROBABILITY
 
 
 @dataclass(frozen=True, eq=False)
@@ -70,6 +79,13 @@ class Frame:
         Seconds spent in :func:`ftws.compute` and the conversion.
     engine_s : float
         The part of ``compute_s`` spent in :func:`ftws.compute`.
+    tolerance : ToleranceLayer or None
+        The tolerance-map layer (only if ``request.tolerance``). With a cache,
+        the same object while W0 and the ``W_i`` of F are unchanged.
+    tolerance_readout : str
+        Markdown from :func:`~ftws.gui.texts.tolerance_readout` (``""`` without the layer).
+    tolerance_s : float
+        The part of ``compute_s`` spent on the tolerance map.
     """
 
     request: UpdateRequest
@@ -80,6 +96,9 @@ class Frame:
     readout: str
     compute_s: float
     engine_s: float = 0.0
+    tolerance: ToleranceLayer | None = None
+    tolerance_readout: str = ""
+    tolerance_s: float = 0.0
 
     @property
     def design(self) -> Design:
@@ -123,8 +142,11 @@ def build_frame(request: UpdateRequest, cache: LayerCache | None = None) -> Fram
     --------
     >>> design = Design.from_values([1, 2, 1], [(-11, 11), (-100, 100), (-150, 150)])
     >>> frame = build_frame(UpdateRequest(design))
-    >>> frame.layers["WF"].faces.shape[1], frame.arm.shape
-    (3, (4, 3))
+    >>> frame.layers["WF"].faces.shape[1], frame.arm.shape, frame.tolerance
+    (3, (4, 3), None)
+    >>> with_map = build_frame(UpdateRequest(design, tolerance=True))
+    >>> len(with_map.tolerance.fills), "Expected area" in with_map.tolerance_readout
+    (4, True)
     """
     t0 = time.perf_counter()
     if cache is None:
@@ -138,6 +160,13 @@ def build_frame(request: UpdateRequest, cache: LayerCache | None = None) -> Fram
     else:
         candidates = np.zeros((0, 2, 3), np.float32)
     arm = arm_points(design.links, np.deg2rad(np.asarray(arm_q_deg(design))))
+    t2 = time.perf_counter()
+    tolerance = None
+    tolerance_text = ""
+    if request.tolerance:
+        tolerance = cache.tolerance(ws)
+        tolerance_text = tolerance_readout(tolerance, request.failure_probability)
+    t3 = time.perf_counter()
     return Frame(
         request=request,
         workspace=ws,
@@ -147,4 +176,7 @@ def build_frame(request: UpdateRequest, cache: LayerCache | None = None) -> Fram
         readout=readout_markdown(ws),
         compute_s=time.perf_counter() - t0,
         engine_s=t1 - t0,
+        tolerance=tolerance,
+        tolerance_readout=tolerance_text,
+        tolerance_s=t3 - t2,
     )

@@ -26,8 +26,8 @@ from ..whatif import WhatIf, clamp_pose, interpolate, what_if
 from ..workspace import Verdict, Workspace
 from .constants import ANGLE_STEP_DEG
 from .cube import covered_intervals, manifold_segments
+from .inspector_texts import projection_bars_html, verdict_markdown
 from .layout import HANDLE_Z, CubeFrame
-from .texts import projection_bars_html, verdict_markdown
 
 __all__ = [
     "ANIMATION_FRAMES",
@@ -70,9 +70,9 @@ class Inspection:
     inside : ndarray of bool, shape (M,)
         Which segments lie inside ``C_A``.
     markdown : str
-        The verdicts, from :func:`ftws.gui.texts.verdict_markdown`.
+        The verdicts, from :func:`ftws.gui.inspector_texts.verdict_markdown`.
     bars_html : str
-        Projection bars, from :func:`ftws.gui.texts.projection_bars_html`.
+        Projection bars, from :func:`ftws.gui.inspector_texts.projection_bars_html`.
     what_if : WhatIf or None
         The failure what-if for the chosen joint and lock angle (None when no
         joint may fail).

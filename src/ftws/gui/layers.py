@@ -19,9 +19,11 @@ from typing import TypeVar, cast
 import numpy as np
 import numpy.typing as npt
 
+from ..names import PRE_FAILURE, post_failure_region
 from ..regions import Region
 from ..workspace import Workspace
 from . import meshes
+from .tolerance_map import ToleranceLayer, tolerance_layer
 
 __all__ = ["Layer", "LayerCache", "region_key"]
 
@@ -75,7 +77,8 @@ class LayerCache:
     """Drawing data of each region, kept while the engine returns a region of the same key.
 
     The data are the :class:`Layer` (fill mesh and boundary segments) and the
-    candidate-arc segments of a region, stored under :func:`region_key`.
+    candidate-arc segments of a region, stored under :func:`region_key`, and
+    the tolerance-map layer of the regions it is made of.
     Use one cache per worker (it is thread-safe, but two writers would only
     evict each other's data).
 
@@ -116,7 +119,9 @@ class LayerCache:
         return len(self._entries)
 
     def _get(self, region: Region, what: str, build: Callable[[], _T]) -> _T:
-        key = region_key(region)
+        return self._get_key(region_key(region), what, build)
+
+    def _get_key(self, key: Hashable, what: str, build: Callable[[], _T]) -> _T:
         with self._entries_lock:
             entry = self._entries.get(key)
             if entry is not None:
@@ -143,6 +148,17 @@ class LayerCache:
             return Layer(name, vertices, faces, segments)
 
         return self._get(region, "layer", build)
+
+    def tolerance(self, ws: Workspace) -> ToleranceLayer:
+        """The tolerance-map layer of ``ws`` (:func:`ftws.gui.tolerance_map.tolerance_layer`).
+
+        Kept under the keys of the regions the map is made of (W0 and ``W_i``
+        for ``i`` in F) and the failure set: the same layer object comes back
+        while none of them changed.
+        """
+        names = [PRE_FAILURE, *(post_failure_region(j) for j in ws.robot.failures)]
+        key = ("tolerance", tuple(region_key(ws.regions[n]) for n in names), ws.robot.failures)
+        return self._get_key(key, "tolerance", lambda: tolerance_layer(ws))
 
     def candidates(self, ws: Workspace, names: Sequence[str]) -> npt.NDArray[np.float32]:
         """Candidate arcs of the regions ``names`` of ``ws``, joined into one segment array.

@@ -160,13 +160,14 @@ def build_frame(request: UpdateRequest, cache: LayerCache | None = None) -> Fram
     else:
         candidates = np.zeros((0, 2, 3), np.float32)
     arm = arm_points(design.links, np.deg2rad(np.asarray(arm_q_deg(design))))
-    t2 = time.perf_counter()
     tolerance = None
     tolerance_text = ""
+    tolerance_s = 0.0
     if request.tolerance:
+        t2 = time.perf_counter()
         tolerance = cache.tolerance(ws)
         tolerance_text = tolerance_readout(tolerance, request.failure_probability)
-    t3 = time.perf_counter()
+        tolerance_s = time.perf_counter() - t2
     return Frame(
         request=request,
         workspace=ws,
@@ -178,5 +179,5 @@ def build_frame(request: UpdateRequest, cache: LayerCache | None = None) -> Fram
         engine_s=t1 - t0,
         tolerance=tolerance,
         tolerance_readout=tolerance_text,
-        tolerance_s=t3 - t2,
+        tolerance_s=tolerance_s,
     )

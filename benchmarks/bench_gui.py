@@ -14,12 +14,14 @@ Latency is measured per pushed update, from the arrival of the oldest event it
 answers (dropped events are answered by the next computation) to the end of
 the push. ``--stub`` also runs the worker with a sink that only stores the
 frames, to separate the compute from the cost of building the messages
-(``--stub-only`` runs just that). The load average is printed with each run:
+(``--stub-only`` runs just that). ``--map`` switches the tolerance-map layer
+on first (the worker then also builds the map of every frame: its cells, meshes
+and readout), to compare the latency with and without it. The load average is printed with each run:
 other processes on the machine lengthen every figure. The fill meshes use
 ``mapbox-earcut`` (about 3 ms less per A3 update than constrained Delaunay).
 
 Run: ``.venv/bin/python benchmarks/bench_gui.py [--drag a3|link|both] [--rate 50]
-[--seconds 10] [--stub | --stub-only]``
+[--seconds 10] [--map] [--stub | --stub-only]``
 """
 
 from __future__ import annotations
@@ -81,7 +83,7 @@ def _expected_final(design: gs.Design, drag: str, values: np.ndarray, rate: floa
     return gs.clamp_design(design)[0]
 
 
-def bench_viser(rate: float, seconds: float, drag: str) -> gs.WorkerStats:
+def bench_viser(rate: float, seconds: float, drag: str, tolerance: bool) -> gs.WorkerStats:
     import viser
 
     from ftws.app import Session
@@ -89,11 +91,11 @@ def bench_viser(rate: float, seconds: float, drag: str) -> gs.WorkerStats:
     class TimedSession(Session):
         """The app's session, also keeping each published frame's timings."""
 
-        frames: list[tuple[float, float]]
+        frames: list[tuple[float, float, float]]
 
         def _publish(self, frame: gs.Frame) -> None:
             super()._publish(frame)
-            self.frames.append((frame.engine_s, frame.compute_s))
+            self.frames.append((frame.engine_s, frame.compute_s, frame.tolerance_s))
 
     server = viser.ViserServer(host="127.0.0.1", port=_free_port(), verbose=False)
     design = gs.PRESETS["Fig. 1"]
@@ -101,6 +103,8 @@ def bench_viser(rate: float, seconds: float, drag: str) -> gs.WorkerStats:
     session = TimedSession(server, design)
     try:
         assert session.worker.wait_idle(30.0)
+        if tolerance:
+            session.show_tolerance_map(True)
         for half in (140.0, 120.0, 100.0, 150.0):  # warm up (imports, caches)
             session.set_artificial(3, (-half, half))
             session.worker.wait_idle(30.0)
@@ -129,7 +133,8 @@ def bench_viser(rate: float, seconds: float, drag: str) -> gs.WorkerStats:
         stats = session.stats
         final = session.frame.design if session.frame is not None else None
         assert final == _expected_final(design, drag, values, rate), final
-        print(f"viser server (no browser), {drag} drag, {len(values)} ticks at {rate:g}/s:")
+        layer = " with the tolerance map" if tolerance else ""
+        print(f"viser server (no browser), {drag} drag{layer}, {len(values)} ticks at {rate:g}/s:")
         _report(stats, settle, late, load, cpu, session.frames)
         n = max(1, stats.computations)
         print(
@@ -143,7 +148,7 @@ def bench_viser(rate: float, seconds: float, drag: str) -> gs.WorkerStats:
         server.stop()
 
 
-def bench_stub(rate: float, seconds: float, drag: str) -> gs.WorkerStats:
+def bench_stub(rate: float, seconds: float, drag: str, tolerance: bool) -> gs.WorkerStats:
     published: list[gs.Frame] = []
     errors: list[str] = []
     cache = gs.LayerCache()  # as a Session has
@@ -153,9 +158,10 @@ def bench_stub(rate: float, seconds: float, drag: str) -> gs.WorkerStats:
         on_error=lambda r, m: errors.append(m),
     )
     design = gs.PRESETS["Fig. 1"]
+    shown = {**_HIDDEN, "tolerance": tolerance}
     try:
         for half in (140.0, 120.0, 100.0, 150.0):  # warm up, as in bench_viser
-            request = gs.UpdateRequest(gs.with_artificial(design, 3, (-half, half)), **_HIDDEN)
+            request = gs.UpdateRequest(gs.with_artificial(design, 3, (-half, half)), **shown)
             worker.submit(request)
             worker.wait_idle(30.0)
         worker.reset_stats()
@@ -167,11 +173,11 @@ def bench_stub(rate: float, seconds: float, drag: str) -> gs.WorkerStats:
             if drag in ("link", "both"):
                 d = gs.clamp_design(gs.with_link(d, 2, _link_value(k, rate)))[0]
                 state["design"] = d
-                worker.submit(gs.UpdateRequest(d, **_HIDDEN))
+                worker.submit(gs.UpdateRequest(d, **shown))
             if drag in ("a3", "both"):
                 d = gs.clamp_design(gs.with_artificial(d, 3, (-half, half)))[0]
                 state["design"] = d
-                worker.submit(gs.UpdateRequest(d, **_HIDDEN))
+                worker.submit(gs.UpdateRequest(d, **shown))
 
         values = _drag_values(rate, seconds)
         load = os.getloadavg()[0]
@@ -183,9 +189,10 @@ def bench_stub(rate: float, seconds: float, drag: str) -> gs.WorkerStats:
         cpu = time.process_time() - cpu0
         assert not errors, errors
         assert published[-1].design == _expected_final(design, drag, values, rate)
-        print(f"worker + stub sink, {drag} drag, {len(values)} ticks at {rate:g}/s:")
+        layer = " with the tolerance map" if tolerance else ""
+        print(f"worker + stub sink, {drag} drag{layer}, {len(values)} ticks at {rate:g}/s:")
         stats = worker.stats
-        frames = [(f.engine_s, f.compute_s) for f in published]
+        frames = [(f.engine_s, f.compute_s, f.tolerance_s) for f in published]
         _report(stats, settle, late, load, cpu, frames)
         return stats
     finally:
@@ -198,7 +205,7 @@ def _report(
     late: float,
     load: float,
     cpu: float,
-    frames: list[tuple[float, float]],
+    frames: list[tuple[float, float, float]],
 ) -> None:
     ms = 1e3
     print("  fill meshes by earcut (ftws.gui.meshes.mesh_from_geometry, method='auto')")
@@ -217,14 +224,17 @@ def _report(
         f"{ms * gs.percentile(stats.newest_latency_s, 50):.1f} ms, p95 "
         f"{ms * gs.percentile(stats.newest_latency_s, 95):.1f} ms"
     )
-    engine = [e for e, _ in frames]
-    convert = [c - e for e, c in frames]
+    engine = [e for e, _, _ in frames]
+    convert = [c - e - t for e, c, t in frames]
+    tolerance = [t for _, _, t in frames]
     print(
         f"  per update, median (p95): compute {ms * gs.percentile(stats.compute_s, 50):.1f} "
         f"({ms * gs.percentile(stats.compute_s, 95):.1f}) ms = ftws.compute "
         f"{ms * gs.percentile(engine, 50):.1f} ({ms * gs.percentile(engine, 95):.1f}) ms + "
         f"conversion {ms * gs.percentile(convert, 50):.1f} "
-        f"({ms * gs.percentile(convert, 95):.1f}) ms; push (scene + readout) "
+        f"({ms * gs.percentile(convert, 95):.1f}) ms + tolerance map "
+        f"{ms * gs.percentile(tolerance, 50):.1f} ({ms * gs.percentile(tolerance, 95):.1f}) ms; "
+        "push (scene + readout) "
         f"{ms * gs.percentile(stats.publish_s, 50):.1f} "
         f"({ms * gs.percentile(stats.publish_s, 95):.1f}) ms"
     )
@@ -245,14 +255,15 @@ def main() -> None:
         help="what to drag: the A3 range, the length of link 2, or both at once",
     )
     parser.add_argument("--links", action="store_true", help="same as --drag both")
+    parser.add_argument("--map", action="store_true", help="with the tolerance-map layer on")
     parser.add_argument("--stub", action="store_true", help="also run with a stub sink")
     parser.add_argument("--stub-only", action="store_true", help="only run with a stub sink")
     args = parser.parse_args()
     drag = "both" if args.links else args.drag
     if not args.stub_only:
-        bench_viser(args.rate, args.seconds, drag)
+        bench_viser(args.rate, args.seconds, drag, args.map)
     if args.stub or args.stub_only:
-        bench_stub(args.rate, args.seconds, drag)
+        bench_stub(args.rate, args.seconds, drag, args.map)
 
 
 if __name__ == "__main__":

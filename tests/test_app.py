@@ -197,3 +197,84 @@ def test_a_panel_needs_only_the_session_interface() -> None:
         panel.close()
     finally:
         server.stop()
+
+
+# -- the tolerance map (issue 12) ------------------------------------------------------------
+
+
+def test_tolerance_map_layer_is_drawn_and_read_out_only_when_on(session) -> None:
+    assert session.frame.tolerance is None and not session.gui_map_readout.visible
+    assert not any(key.startswith("/map/") for key in session.scene_writer.nodes)
+    session.set_failure_probability((0.3, 0.2, 0.1))
+    assert session.worker.wait_idle(30.0)
+    assert session.frame.tolerance is None  # still off: nothing computed
+    session.show_tolerance_map(True)
+    assert session.worker.wait_idle(30.0)
+    frame = session.frame
+    layer = frame.tolerance
+    assert layer is not None and session.gui_map_readout.visible
+    for k, (vertices, faces) in enumerate(layer.fills):
+        node = session.scene_writer.nodes.get(f"/map/fill{k}")
+        if len(faces) == 0:
+            assert node is None
+            continue
+        np.testing.assert_array_equal(node.vertices, vertices)
+        assert tuple(node.color) == gs.hex_to_rgb(layer.colors[k]) and node.visible
+    ws = frame.workspace
+    assert f"Expected area after one failure: {ws.expected_area((0.3, 0.2, 0.1)):.3f}" in (
+        session.gui_map_readout.content
+    )
+    assert layer.colors[3] in session.gui_map_legend.content
+    # The clicked point's surviving set and survival probability.
+    session.click((3.0, 0.0))
+    expect = float(ws.survival([(3.0, 0.0)], (0.3, 0.2, 0.1))[0])
+    assert "Survives the failure of joints {1, 2} (2 of 3)" in session.gui_point.content
+    assert f"survival probability {expect:.3g}" in session.gui_point.content
+    # Dragging keeps it live: the map follows the design.
+    session.set_artificial(3, (-120.0, 120.0))
+    assert session.worker.wait_idle(30.0)
+    assert session.frame.tolerance is not layer and session.frame.tolerance is not None
+    # Off: hidden, and later frames skip it.
+    session.show_tolerance_map(False)
+    assert not session.scene_writer.nodes["/map/fill3"].visible
+    assert "survival probability" not in session.gui_point.content
+    session.set_artificial(3, (-150.0, 150.0))
+    assert session.worker.wait_idle(30.0)
+    assert session.frame.tolerance is None
+
+
+def test_bad_failure_probabilities_say_which_field(session) -> None:
+    session.show_tolerance_map(True)
+    session.set_failure_probability((0.1, -0.2, 0.1))
+    assert session.worker.wait_idle(30.0)
+    message = "failure_probability[1] (joint 2) must be >= 0, got -0.2"
+    assert f"⚠ **Expected area:** {message}" in session.gui_map_readout.content
+    assert session.frame.tolerance is not None  # the map itself is still drawn
+    session._on_probability(2, None, 0.0)  # what a cleared box would send
+    assert session.worker.wait_idle(30.0)
+    assert "failure_probability[1] (joint 2) must be a finite number, got nan" in (
+        session.gui_map_readout.content
+    )
+    sent = []
+    session.target.send_file_download = lambda *a, **k: sent.append(a)
+    session._on_export_geojson(None)
+    assert sent == [] and "GeoJSON not exported" in session.gui_status.content
+
+
+def test_export_geojson_sends_every_region_and_cell(session) -> None:
+    import json
+
+    sent = []
+    session.target.send_file_download = lambda name, data, **kw: sent.append((name, data))
+    session.set_failure_probability((0.3, 0.2, 0.1))
+    assert session.worker.wait_idle(30.0)
+    session._on_export_geojson(None)
+    ((name, data),) = sent
+    assert name == "ftws-workspace.geojson"
+    collection = json.loads(data)
+    ws = session.frame.workspace
+    areas = {f["properties"]["name"]: f["properties"]["area"] for f in collection["features"]}
+    assert areas["WF"] == pytest.approx(ws.area("WF"), rel=1e-12)
+    assert areas["S{1,2,3}"] == pytest.approx(ws.area("WF"), rel=1e-12)
+    expected = collection["properties"]["expected_area"]
+    assert expected == pytest.approx(ws.expected_area((0.3, 0.2, 0.1)), rel=1e-12)

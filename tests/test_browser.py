@@ -20,10 +20,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import shapely.geometry
 from PIL import Image
 from scipy import ndimage
 
 from ftws import gui as gs
+from ftws.palette import tolerance_colors
 
 CHROMIUM = Path("/usr/bin/chromium")
 FLAGS = [
@@ -548,3 +550,68 @@ def test_inspector_shows_manifolds_verdict_and_what_if(page) -> None:
         page.set_viewport_size(VIEWPORT)
         page.wait_for_timeout(500)
     _press(page, "Close inspector")
+
+
+# -- the tolerance map and GeoJSON (issue 12) ---------------------------------------------
+
+# The map's opaque cells, ftws.palette.tolerance_colors(3) (viridis #440154, #31688e,
+# #35b779, #fde725 for 0 to 3 failures survived), as Chromium's SwiftShader renders
+# them through three.js's standard material (measured: the hues and the order of
+# lightness are kept, saturated yellow loses up to 62 in one channel).
+MAP_RENDERED = {0: (47, 0, 72), 1: (26, 106, 152), 2: (85, 193, 138), 3: (228, 218, 99)}
+MAP_ALL_RGB, MAP_TWO_RGB = MAP_RENDERED[3], MAP_RENDERED[2]  # survives all 3 (WF), or 2
+MAP_TOL = 20
+assert len(tolerance_colors(3)) == len(MAP_RENDERED)
+MAP_PNG = Path(os.environ.get("TMPDIR", "/tmp")) / "ftws-tolerance-map.png"
+
+
+def test_tolerance_map_layer_is_drawn_and_read_out(page) -> None:
+    before = _reset(page)
+    assert _count(before, MAP_ALL_RGB, MAP_TOL) < 500  # nothing of the map yet (a few edge pixels)
+    _checkbox(page, "Show tolerance map").check()
+    _wait_for_text(page, "Expected area after one failure")
+    img = _wait_for_stable(
+        page,
+        lambda img: (
+            _count(img, MAP_ALL_RGB, MAP_TOL) > 2000 and _count(img, MAP_TWO_RGB, MAP_TOL) > 2000
+        ),
+    )
+    # WF's cell covers WF's own fill: its colour is the map's now.
+    assert _count(img, WF_RGB, WF_TOL) < 0.05 * _count(before, WF_RGB, WF_TOL)
+    (MAP_PNG).write_bytes(page.screenshot())
+    _wait_for_text(page, "p = 0.01, 0.01, 0.01, 3 joints in F")
+    table = page.locator("table").nth(1).inner_text()
+    assert "{1, 2, 3}" in table and "1.788" in table  # WF's cell: Fig. 1's WF area
+    _click_colour(page, MAP_ALL_RGB, MAP_TOL)
+    _wait_for_text(page, "Survives the failure of joints {1, 2, 3} (3 of 3)")
+    assert "survival probability 1" in page.get_by_text("(3 of 3)").first.inner_text()
+    _press(page, "Close inspector")
+    # A bad probability: the core's message naming the field, never a traceback.
+    box = _row(page, "p2 (joint 2 fails)").locator("input.mantine-NumberInput-input")
+    box.fill("-0.5")
+    _wait_for_text(page, "failure_probability[1] (joint 2) must be >= 0, got -0.5")
+    box.fill("0.01")
+    _wait_for_text(page, "p = 0.01, 0.01, 0.01")
+    _checkbox(page, "Show tolerance map").uncheck()
+    _wait_for_picture(page, lambda img: _count(img, WF_RGB, WF_TOL) > 2000)
+
+
+def test_export_geojson_downloads_regions_and_cells(page) -> None:
+    _reset(page)
+    with page.expect_download(timeout=30_000) as info:
+        _press(page, "Export GeoJSON")
+    assert info.value.suggested_filename == "ftws-workspace.geojson"
+    collection = json.loads(Path(info.value.path()).read_text())
+    assert collection["type"] == "FeatureCollection"
+    features = {f["properties"]["name"]: f for f in collection["features"]}
+    assert set(features) >= {"W0", "W1", "W2", "W3", "WF", "S{1,2,3}", "S{}"}
+    wf = features["WF"]
+    # The readout's WF area (3 decimals) is the feature's exact area, and its
+    # polygon's area agrees within the chord error (0.1 % here).
+    assert f"{wf['properties']['area']:.3f}" in _readout(page)
+    polygon = shapely.geometry.shape(wf["geometry"])
+    assert polygon.area == pytest.approx(wf["properties"]["area"], rel=1e-3)
+    cell = features["S{1,2,3}"]["properties"]
+    assert cell["area"] == pytest.approx(wf["properties"]["area"], rel=1e-12)
+    assert cell["survival"] == pytest.approx(1.0)
+    assert collection["properties"]["expected_area"] > wf["properties"]["area"]

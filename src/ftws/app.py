@@ -18,6 +18,8 @@ from __future__ import annotations
 
 import argparse
 import contextlib
+import json
+import math
 import threading
 import time
 from collections.abc import Callable, Iterator, Sequence
@@ -36,6 +38,8 @@ from .gui import texts
 from .gui.constants import (
     ANGLE_RANGE_DEG,
     ANGLE_STEP_DEG,
+    FAILURE_PROBABILITY,
+    FAILURE_PROBABILITY_STEP,
     LINK_RANGE,
     LINK_STEP,
     LINK_TYPED_STEP,
@@ -54,7 +58,8 @@ from .gui.frame import Frame, UpdateRequest, build_frame
 from .gui.layers import LayerCache
 from .gui.layout import FOV_RAD, camera_view, needs_refit, plane_edge, plane_point
 from .gui.presets import DEFAULT_PRESET, PRESETS
-from .gui.style import CANDIDATES_LAYER, LAYER_NAMES, layer_styles
+from .gui.style import CANDIDATES_LAYER, LAYER_NAMES, TOLERANCE_LAYER, layer_styles
+from .gui.tolerance_map import point_survival, probability_error
 from .gui.worker import LatestWorker, WorkerStats
 from .names import JOINTS, REGION_NAMES
 
@@ -86,6 +91,9 @@ class Session:
         self.frame: Frame | None = None
         self.point: tuple[float, float] | None = None
         self.visible = {name: name != CANDIDATES_LAYER for name in LAYER_NAMES}
+        #: The tolerance-map layer: shown or not, and each joint's failure probability.
+        self.map_on = False
+        self._failure_probability: tuple[float, float, float] = FAILURE_PROBABILITY
         self.styles = layer_styles()
         #: The scene nodes this session writes, and what each shows.
         self.scene_writer = SceneWriter(target.scene, self.styles)
@@ -153,6 +161,11 @@ class Session:
     def fit_camera(self) -> None:
         """Look straight down at the plane, the current design's whole reach in view."""
         self._fit_view(self.design.reach)
+
+    @property
+    def failure_probability(self) -> tuple[float, float, float]:
+        """Each joint's failure probability as the tolerance map's boxes show it (unchecked)."""
+        return self._failure_probability
 
     # -- GUI construction (generated from data) ----------------------------------
     def _build_gui(self) -> None:
@@ -236,8 +249,11 @@ class Session:
             self.gui_fit = gui.add_button("Fit view")
             self.gui_fit.on_click(lambda event: self.fit_camera())
 
+        self._build_tolerance_controls()
+
         with gui.add_folder("Readout"):
             self.gui_readout = gui.add_markdown(texts.READOUT_PENDING)
+            self.gui_map_readout = gui.add_markdown(texts.TOLERANCE_OFF, visible=False)
             self.gui_point = gui.add_markdown(texts.POINT_PROMPT)
 
         with gui.add_folder("Design file and export"):
@@ -249,11 +265,86 @@ class Session:
             self.gui_export_png.on_click(lambda event: self._on_export("png"))
             self.gui_export_svg = gui.add_button("Export SVG")
             self.gui_export_svg.on_click(lambda event: self._on_export("svg"))
+            self.gui_export_geojson = gui.add_button(
+                "Export GeoJSON", hint="Every region and tolerance-map cell as a FeatureCollection"
+            )
+            self.gui_export_geojson.on_click(self._on_export_geojson)
 
         #: WF area against the dragged parameter, Sweep and Optimise.
         self.studies = StudiesPanel(self)
         #: Arm pose, point inspector (joint-space cube) and failure what-if.
         self.inspector = InspectorPanel(self)
+
+    # -- the tolerance map (issue 12) ---------------------------------------------------
+    def _build_tolerance_controls(self) -> None:
+        gui = self.target.gui
+        with gui.add_folder("Tolerance map"):
+            self.gui_map = gui.add_checkbox(
+                "Show tolerance map",
+                self.map_on,
+                hint="Colour W0 by how many failures of F each point survives",
+            )
+            self.gui_map.on_update(self._guarded(self._on_map, None))
+            self.gui_map_legend = gui.add_markdown("", visible=self.map_on)
+            self.gui_probability = []
+            for k, j in enumerate(JOINTS):
+                box = gui.add_number(
+                    f"p{j} (joint {j} fails)",
+                    self._failure_probability[k],
+                    step=FAILURE_PROBABILITY_STEP,
+                    hint=f"Probability that joint {j} fails (only the joints of F count)",
+                )
+                box.on_update(self._guarded(self._on_probability, j))
+                self.gui_probability.append(box)
+
+    def _on_map(self, key: object, value: bool, arrival: float) -> None:
+        with self._state_lock:
+            self.map_on = bool(value)
+            self.scene_writer.set_visible(TOLERANCE_LAYER, self.map_on)
+            self.gui_map_legend.visible = self.map_on
+            self.gui_map_readout.visible = self.map_on
+            frame = self.frame
+            if self.map_on and frame is not None and frame.tolerance is None:
+                self._submit(self.design, "", arrival)  # the map was skipped while hidden
+            elif frame is not None:
+                self._draw_point(frame)
+
+    def _on_probability(self, joint: int, value: object, arrival: float) -> None:
+        # A cleared box sends no number: NaN, which the core's check then names.
+        number = float(value) if isinstance(value, int | float) else math.nan
+        with self._state_lock:
+            p = list(self._failure_probability)
+            p[joint - 1] = number
+            self._failure_probability = (p[0], p[1], p[2])
+            if self.map_on:
+                self._submit(self.design, "", arrival)  # the engine and the map are cached
+
+    def show_tolerance_map(self, on: bool = True) -> None:
+        """Switch the tolerance-map layer on or off, as its checkbox does."""
+        with self._state_lock:
+            self.gui_map.value = bool(on)
+            self._on_map(None, bool(on), time.perf_counter())
+
+    def set_failure_probability(self, failure_probability: Sequence[float]) -> None:
+        """Type each joint's failure probability into its box (checked where it is used)."""
+        with self._state_lock:
+            for j, (box, value) in enumerate(zip(self.gui_probability, failure_probability), 1):
+                box.value = float(value)
+                self._on_probability(j, float(value), time.perf_counter())
+
+    def _on_export_geojson(self, event: Any) -> None:
+        frame = self.frame
+        if frame is None:
+            self._set_status(texts.NOTHING_TO_EXPORT)
+            return
+        ws = frame.workspace
+        p = self._failure_probability
+        error = probability_error(ws.robot.failures, p)
+        if error:
+            self._set_status(texts.geojson_failed(error))
+            return
+        data = json.dumps(ws.to_geojson(p)).encode()
+        self.target.send_file_download("ftws-workspace.geojson", data, save_immediately=True)
 
     def _guarded(self, handler: Callable[..., None], key: object) -> Callable[[Any], None]:
         """Wrap a per-control handler: ignore programmatic updates, stamp the arrival."""
@@ -317,7 +408,14 @@ class Session:
             if refit:
                 self._fitted_reach = 0.0
         candidates = self.visible[CANDIDATES_LAYER]
-        self.worker.submit(UpdateRequest(design, note, candidates), arrival)
+        request = UpdateRequest(
+            design,
+            note,
+            candidates,
+            tolerance=self.map_on,
+            failure_probability=self._failure_probability,
+        )
+        self.worker.submit(request, arrival)
 
     def _sync_handles(self, design: Design, keep: Any = None) -> None:
         """Make every control but ``keep`` show ``design`` (unchanged values send nothing)."""
@@ -405,7 +503,11 @@ class Session:
         if self.point is None:
             return
         self.scene_writer.draw_marker(self.point, frame.design.reach)
-        self.gui_point.content = texts.membership_markdown(frame.workspace, self.point)
+        text = texts.membership_markdown(frame.workspace, self.point)
+        if self.map_on:
+            survival = point_survival(frame.workspace, self.point, self._failure_probability)
+            text += "  \n" + texts.survival_markdown(survival)
+        self.gui_point.content = text
 
     # -- the worker's side ---------------------------------------------------------------
     def _build_frame(self, request: UpdateRequest) -> Frame:
@@ -419,6 +521,10 @@ class Session:
                 writer.draw_layer(frame.layers[name], reach, self.visible[name])
             writer.draw_candidates(frame.candidates, reach, self.visible[CANDIDATES_LAYER])
             self.gui_readout.content = frame.readout
+            if frame.tolerance is not None:
+                writer.draw_tolerance(frame.tolerance, reach, self.map_on)
+                self.gui_map_readout.content = frame.tolerance_readout
+                self.gui_map_legend.content = texts.tolerance_legend(frame.tolerance.colors)
             self._draw_point(frame)
             writer.fit_grid(reach)
             if needs_refit(reach, self._fitted_reach):

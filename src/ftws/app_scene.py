@@ -25,7 +25,9 @@ from .gui import layout, style
 from .gui.constants import REACH_TOL
 from .gui.layers import Layer
 from .gui.meshes import padded_segments, segment_capacity
-from .gui.style import CANDIDATES_LAYER, LayerStyle, hex_to_rgb
+from .gui.style import CANDIDATES_LAYER, TOLERANCE_LAYER, TOLERANCE_STYLE, LayerStyle, hex_to_rgb
+from .gui.tolerance_map import ToleranceLayer
+from .names import N_JOINTS
 
 __all__ = ["SceneWriter"]
 
@@ -60,6 +62,8 @@ class SceneWriter:
         self.grid_reach = 0.0
         # The arm's points and reach as last drawn.
         self._arm: tuple[npt.NDArray[np.float64], float] | None = None
+        # The colour of each tolerance-map fill node (a node's colour is set when made).
+        self._fill_colors: dict[str, str] = {}
 
     def setup(self, reach: float, on_click: Callable[[Any], None]) -> None:
         """Flat, unshaded colours (one ambient light), the click handler and the grid."""
@@ -158,6 +162,7 @@ class SceneWriter:
 
     def _drop(self, key: str) -> None:
         self._sent.pop(key, None)
+        self._fill_colors.pop(key, None)
         if key in self.nodes:
             self.nodes.pop(key).remove()
 
@@ -196,6 +201,49 @@ class SceneWriter:
             layer.segments,
             layer_style,
             z + layout.EDGE_LIFT * reach,
+            visible,
+        )
+
+    def draw_tolerance(self, layer: ToleranceLayer, reach: float, visible: bool) -> None:
+        """The tolerance map: a fill per number of failures survived, and the cells' edges."""
+        z = layout.layer_height(TOLERANCE_LAYER, reach)
+        for k in range(N_JOINTS + 1):
+            key = f"/{TOLERANCE_LAYER}/fill{k}"
+            if k >= len(layer.fills) or len(layer.fills[k][1]) == 0:
+                self._drop(key)
+                continue
+            vertices, faces = layer.fills[k]
+            color = layer.colors[k]
+            if self._unchanged(key, vertices, z) and self._fill_colors.get(key) == color:
+                continue
+            node = self.nodes.get(key)
+            if node is not None and self._fill_colors.get(key) == color:
+                node.vertices = vertices  # inside atomic(): applied with the faces
+                node.faces = faces
+                node.position = (0.0, 0.0, z)
+            else:
+                self.nodes[key] = self.scene.add_mesh_simple(
+                    key,
+                    vertices,
+                    faces,
+                    color=hex_to_rgb(color),
+                    opacity=TOLERANCE_STYLE.fill_opacity,
+                    side="double",
+                    material="standard",
+                    flat_shading=True,
+                    cast_shadow=False,
+                    receive_shadow=False,
+                    position=(0.0, 0.0, z),
+                    visible=visible,
+                )
+                self._fill_colors[key] = color
+            self._sent[key] = (vertices, z)
+            self.nodes_written += 1
+        self._draw_lines(
+            f"/{TOLERANCE_LAYER}/edge",
+            layer.edges,
+            TOLERANCE_STYLE,
+            z + layout.TOLERANCE_EDGE_LIFT * reach,
             visible,
         )
 

@@ -17,7 +17,7 @@ import numpy.typing as npt
 
 from ..names import FAILURE_TOLERANT, POST_FAILURE, PRE_FAILURE
 from .constants import RAY_PARALLEL_TOL, REACH_TOL
-from .style import CANDIDATES_LAYER
+from .style import CANDIDATES_LAYER, TOLERANCE_LAYER
 
 __all__ = [
     "ARM_Z",
@@ -42,6 +42,7 @@ __all__ = [
     "MARKER_Z",
     "REFIT_RATIO",
     "TICK_OFFSET",
+    "TOLERANCE_EDGE_LIFT",
     "VIEWS",
     "camera_height",
     "camera_view",
@@ -70,6 +71,11 @@ _LAYER_Z: dict[str, float] = {
     FAILURE_TOLERANT: 0.005,
 }
 _CANDIDATE_Z = 0.006
+#: The tolerance map covers the region fills (WF's included) and its cell edges
+#: lie just above it, under WF's own edge.
+_TOLERANCE_Z = 0.0053
+#: The tolerance map's cell edges are drawn this much above its fill.
+TOLERANCE_EDGE_LIFT = 0.0001
 #: A region's boundary is drawn this much above its fill.
 EDGE_LIFT = 0.0005
 #: The grid lies this much below the plane (negative: under every layer).
@@ -153,13 +159,20 @@ def needs_refit(reach: float, fitted: float) -> bool:
 def layer_height(name: str, reach: float) -> float:
     """Height above the plane at which a layer is drawn (WF highest, candidate arcs above).
 
+    The tolerance map (:data:`~ftws.gui.style.TOLERANCE_LAYER`) lies over every
+    region fill, under WF's edge and the candidate arcs.
+
     Examples
     --------
     >>> layer_height("WF", 4.0) > layer_height("W3", 4.0) > layer_height("W0", 4.0)
     True
+    >>> layer_height("candidates", 4.0) > layer_height("map", 4.0) > layer_height("WF", 4.0)
+    True
     """
     if name == CANDIDATES_LAYER:
         return _CANDIDATE_Z * reach
+    if name == TOLERANCE_LAYER:
+        return _TOLERANCE_Z * reach
     return _LAYER_Z[name] * reach
 
 

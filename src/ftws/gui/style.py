@@ -13,7 +13,7 @@ import math
 from dataclasses import dataclass
 
 from ..names import FAILURE_TOLERANT, PRE_FAILURE, REGION_NAMES
-from ..palette import CANDIDATE_COLOR, REGION_COLORS, WF_COLOR
+from ..palette import CANDIDATE_COLOR, REGION_COLORS, TOLERANCE_EDGE_COLOR, WF_COLOR
 
 __all__ = [
     "AMBIENT_INTENSITY",
@@ -57,6 +57,8 @@ __all__ = [
     "POSE_RGB",
     "POST_RGB",
     "TICK_LABEL_SCALE",
+    "TOLERANCE_LAYER",
+    "TOLERANCE_STYLE",
     "WF_COLOR",
     "hex_to_rgb",
     "layer_styles",
@@ -66,6 +68,8 @@ __all__ = [
 CANDIDATES_LAYER = "candidates"
 #: The toggleable layers: the regions, then the candidate arcs.
 LAYER_NAMES: tuple[str, ...] = (*REGION_NAMES, CANDIDATES_LAYER)
+#: The tolerance-map layer (its own switch, drawn over the region fills).
+TOLERANCE_LAYER = "map"
 
 RGB = tuple[int, int, int]
 
@@ -230,3 +234,14 @@ def layer_styles() -> dict[str, LayerStyle]:
         label="candidate arcs",
     )
     return styles
+
+
+#: The tolerance map: opaque cells (their colours are the ramp's, read exactly
+#: against the legend) with thin dark edges between them.
+TOLERANCE_STYLE = LayerStyle(
+    color=TOLERANCE_EDGE_COLOR,
+    edge_color=TOLERANCE_EDGE_COLOR,
+    fill_opacity=1.0,
+    line_px=1.0,
+    label="tolerance map",
+)

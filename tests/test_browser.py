@@ -615,3 +615,50 @@ def test_export_geojson_downloads_regions_and_cells(page) -> None:
     assert cell["area"] == pytest.approx(wf["properties"]["area"], rel=1e-12)
     assert cell["survival"] == pytest.approx(1.0)
     assert collection["properties"]["expected_area"] > wf["properties"]["area"]
+
+
+# -- the design atlas (issue 13) -------------------------------------------------------------
+
+ATLAS_FILE = Path(__file__).resolve().parent / "data" / "atlas-3x2.jsonl"
+ATLAS_PNG = Path(os.environ.get("TMPDIR", "/tmp")) / "ftws-atlas-panel.png"
+
+
+def _slider_value(page, label: str) -> float:
+    return float(_row(page, label).locator("[role=slider]").get_attribute("aria-valuenow"))
+
+
+def test_atlas_file_loads_and_a_chosen_cell_moves_the_sliders(page) -> None:
+    _reset(page)
+    page.get_by_text("Atlas", exact=True).first.click()  # open the folder
+    with page.expect_file_chooser() as chooser:
+        _press(page, "Load atlas (JSONL or JSON)")
+    chooser.value.set_files(str(ATLAS_FILE))
+    _wait_for_text(page, "3 × 2 cells (6 finished, 0 failed)")
+    heat = page.locator("img").filter(has=None).last
+    heat.wait_for(state="visible", timeout=10_000)
+    box = heat.bounding_box()
+    assert box is not None and box["width"] > 200 and box["height"] > 150
+    # Choose l2/l1 = 1.5 (l3/l1 stays at its first value, 0.5): the cell's design loads.
+    _row(page, "l2 / l1").locator("input").first.click()
+    page.get_by_role("option", name="1.5", exact=True).click()
+    _wait_for_text(page, "Atlas cell l2/l1 = 1.5, l3/l1 = 0.5 loaded")
+    page.wait_for_function(
+        "() => !document.body.innerText.includes('WF = 9.1 % of W0')", timeout=20_000
+    )
+    assert _slider_value(page, "Link 1") == pytest.approx(1.0)
+    assert _slider_value(page, "Link 2") == pytest.approx(1.5)
+    assert _slider_value(page, "Link 3") == pytest.approx(0.5)
+    # The atlas's best cell: links (6, 6, 9) / 7.
+    _press(page, "Best cell")
+    _wait_for_text(page, "Atlas cell l2/l1 = 1, l3/l1 = 1.5 loaded")
+    page.wait_for_function(
+        "() => { const labels = [...document.querySelectorAll('label')];"
+        " const row = labels.find(e => e.textContent.trim() === 'Link 3')"
+        ".closest('.mantine-Flex-root');"
+        " return Math.abs(parseFloat(row.querySelector('[role=slider]')"
+        ".getAttribute('aria-valuenow')) - 9 / 7) < 0.011; }",
+        timeout=20_000,
+    )
+    heat.scroll_into_view_if_needed()
+    ATLAS_PNG.write_bytes(page.screenshot())
+    page.get_by_text("Atlas", exact=True).first.click()  # close the folder again

@@ -35,6 +35,7 @@ from .app_scene import SceneWriter
 from .app_studies import StudiesPanel
 from .export import figure_bytes
 from .gui import texts
+from .gui.atlas import FIGURE_LOCK
 from .gui.constants import (
     ANGLE_RANGE_DEG,
     ANGLE_STEP_DEG,
@@ -65,7 +66,7 @@ from .names import JOINTS, REGION_NAMES
 
 __all__ = ["Session", "main", "make_server"]
 
-_EXPORT_LOCK = threading.Lock()  # matplotlib's font cache is shared by all sessions
+_EXPORT_LOCK = FIGURE_LOCK  # matplotlib's font cache is shared by all sessions
 
 
 class Session:

@@ -11,6 +11,8 @@ pure logic of :mod:`ftws.gui.studies`, :mod:`ftws.gui.jobs` and
   whole range on a thread.
 * **Optimise** runs :func:`ftws.optimize` in a separate process with a
   progress bar and **Cancel**, then moves the sliders to the optimum.
+* **Atlas** (a folder of its own, :mod:`ftws.app_atlas`) loads an atlas file,
+  shows its heat map and loads a cell's design.
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ import threading
 import time
 from typing import Any
 
+from .app_atlas import AtlasPanel
 from .design import OptimizeResult
 from .gui import texts
 from .gui.constants import MAX_GENERATIONS, MAX_SEED
@@ -100,6 +103,8 @@ class StudiesPanel:
             self.gui_progress = gui.add_progress_bar(0.0, visible=False)
             self.gui_cancel = gui.add_button("Cancel", visible=False, color="red")
             self.gui_cancel.on_click(lambda event: self.cancel())
+            #: Load an atlas file, see its heat map, load a cell's design.
+            self.atlas = AtlasPanel(self.session)
 
     def options(self) -> OptimiseOptions:
         """The Optimise options the controls show."""

@@ -18,6 +18,7 @@ write handles. One job per module:
 - :mod:`~ftws.gui.texts`: every markdown and HTML text the GUI shows, but the inspector's
   verdict lines and projection bars, which are :mod:`~ftws.gui.inspector_texts`;
 - :mod:`~ftws.gui.tolerance_map`: the tolerance-map layer (cells by failures survived);
+- :mod:`~ftws.gui.atlas`: an uploaded design atlas, its heat map and a cell's design;
 - :mod:`~ftws.gui.parameters`: the parameters a study runs over (A3, A3.lo, L2, ...);
 - :mod:`~ftws.gui.studies`: the WF-area curve and its plot layout;
 - :mod:`~ftws.gui.jobs`: the Sweep and Optimise background jobs;
@@ -30,6 +31,16 @@ Every public name of these modules is also importable from ``ftws.gui`` itself.
 
 from __future__ import annotations
 
+from .atlas import (
+    FIGURE_LOCK,
+    HEAT_MAP_DPI,
+    HeatMap,
+    LoadedAtlas,
+    cell_design,
+    heat_map,
+    ratio_labels,
+    read_atlas,
+)
 from .constants import (
     ANGLE_RANGE_DEG,
     ANGLE_STEP_DEG,
@@ -197,6 +208,7 @@ from .style import (
     layer_styles,
 )
 from .texts import (
+    ATLAS_PROMPT,
     CANCELLING,
     CUBE_LEGEND,
     FOLLOW,
@@ -211,6 +223,11 @@ from .texts import (
     STARTING,
     STUDIES_PROMPT,
     TOLERANCE_OFF,
+    atlas_cell,
+    atlas_cell_loaded,
+    atlas_cell_rejected,
+    atlas_load_failed,
+    atlas_loaded,
     curve_summary,
     geojson_failed,
     inspect_failed,
@@ -264,6 +281,12 @@ __all__ = [
     "ARM_RGB",
     "ARM_Z",
     "artificial_limits",
+    "atlas_cell",
+    "atlas_cell_loaded",
+    "atlas_cell_rejected",
+    "atlas_load_failed",
+    "atlas_loaded",
+    "ATLAS_PROMPT",
     "AXIS_PX",
     "AXIS_RGB",
     "BAR_COVERED_COLOR",
@@ -283,6 +306,7 @@ __all__ = [
     "CANCELLING",
     "CANDIDATE_REGIONS",
     "CANDIDATES_LAYER",
+    "cell_design",
     "changed_parameter",
     "check_design",
     "clamp_design",
@@ -321,6 +345,7 @@ __all__ = [
     "FAILURE_PROBABILITY",
     "FAILURE_PROBABILITY_STEP",
     "family",
+    "FIGURE_LOCK",
     "FIT_MARGIN",
     "FOLLOW",
     "FOV_RAD",
@@ -335,6 +360,9 @@ __all__ = [
     "HANDLE_SCALE",
     "HANDLE_UNREACHABLE",
     "HANDLE_Z",
+    "heat_map",
+    "HEAT_MAP_DPI",
+    "HeatMap",
     "hex_to_rgb",
     "INSIDE_PX",
     "INSIDE_RGB",
@@ -367,6 +395,7 @@ __all__ = [
     "LINK_TYPED_STEP",
     "load_failed",
     "loaded_note",
+    "LoadedAtlas",
     "lock_plane",
     "LOCK_PLANE_OPACITY",
     "lock_range",
@@ -422,8 +451,10 @@ __all__ = [
     "PRESETS",
     "probability_error",
     "projection_bars_html",
+    "ratio_labels",
     "RAY_PARALLEL_TOL",
     "REACH_TOL",
+    "read_atlas",
     "readout_markdown",
     "READOUT_PENDING",
     "ready_status",

@@ -30,12 +30,20 @@ from .style import (
 from .tolerance_map import probability_error
 
 if TYPE_CHECKING:
+    from ..atlas import Atlas, AtlasCell
     from ..design import OptimizeResult
+    from .atlas import LoadedAtlas
     from .design import Design
     from .studies import AreaCurve
     from .tolerance_map import PointSurvival, ToleranceLayer
 
 __all__ = [
+    "atlas_cell_rejected",
+    "atlas_cell_loaded",
+    "atlas_cell",
+    "atlas_load_failed",
+    "atlas_loaded",
+    "ATLAS_PROMPT",
     "tolerance_readout",
     "tolerance_legend",
     "survival_markdown",
@@ -556,6 +564,109 @@ def geojson_failed(error: object) -> str:
     '⚠ **GeoJSON not exported:** failures is empty'
     """
     return f"⚠ **GeoJSON not exported:** {error}"
+
+
+# -- the design atlas (in Design studies) ------------------------------------------------
+
+#: The atlas folder before a file is loaded.
+ATLAS_PROMPT = (
+    "Load an atlas file (`ftws atlas --out FILE`, or `ftws.atlas(..., out=FILE)`) to see "
+    "its heat map; choose a cell by its ratios to load its design."
+)
+
+
+def _ratios(cell: AtlasCell) -> str:
+    return f"l2/l1 = {cell.l2_ratio:.4g}, l3/l1 = {cell.l3_ratio:.4g}"
+
+
+def atlas_loaded(loaded: LoadedAtlas) -> str:
+    """What an atlas file holds: its grid, the cells done and failed, and its best cell.
+
+    Examples
+    --------
+    >>> from ftws import Atlas
+    >>> from ftws.gui.atlas import LoadedAtlas
+    >>> a = Atlas.from_json('{"ftws_atlas": 1, "total_length": 3, "l2_ratio": [1, 2, 2],'
+    ...     ' "l3_ratio": [1, 1, 1], "cells": []}')
+    >>> atlas_loaded(LoadedAtlas(a, "a.jsonl"))
+    '**a.jsonl**: 2 × 1 cells (0 finished, 0 failed), l1 + l2 + l3 = 3, F = {1, 2, 3}; no successful cell yet.'
+    """  # noqa: E501
+    atlas = loaded.atlas
+    n2, n3 = atlas.shape
+    head = (
+        f"**{loaded.name}**: {n2} × {n3} cells ({len(atlas.cells)} finished, "
+        f"{len(atlas.failed)} failed), l1 + l2 + l3 = {atlas.total_length:g}, "
+        f"F = {{{', '.join(map(str, atlas.failures))}}}"
+    )
+    best = atlas.best()
+    tail = (
+        "no successful cell yet."
+        if best is None
+        else f"best {atlas.objective} {best.area:.4f} at {_ratios(best)}."
+    )
+    text = f"{head}; {tail}"
+    return f"{text}  \n⚠ {loaded.note}" if loaded.note else text
+
+
+def atlas_load_failed(error: object) -> str:
+    """The atlas folder's text when a file could not be read (the message names the file).
+
+    Examples
+    --------
+    >>> atlas_load_failed("a.json: not an ftws atlas")
+    '⚠ **Could not load the atlas:** a.json: not an ftws atlas'
+    """
+    return f"⚠ **Could not load the atlas:** {error}"
+
+
+def atlas_cell(atlas: Atlas, index: tuple[int, int], cell: AtlasCell | None) -> str:
+    """The chosen cell: its ratios, links, best limits, area and search, or why it has no design.
+
+    Examples
+    --------
+    >>> from ftws import Atlas
+    >>> a = Atlas.from_json('{"ftws_atlas": 1, "total_length": 3, "l2_ratio": [1, 2, 2],'
+    ...     ' "l3_ratio": [1, 1, 1], "cells": []}')
+    >>> atlas_cell(a, (1, 0), None)
+    'Cell l2/l1 = 2, l3/l1 = 1 is not computed yet.'
+    """
+    if cell is None:
+        r2, r3 = atlas.l2_values[index[0]], atlas.l3_values[index[1]]
+        return f"Cell l2/l1 = {r2:.4g}, l3/l1 = {r3:.4g} is not computed yet."
+    if cell.artificial is None:
+        return f"⚠ Cell {_ratios(cell)} failed: {cell.error}"
+    links = ", ".join(f"{v:.4g}" for v in cell.links)
+    search = "success" if cell.success else "no acceptable design found"
+    return (
+        f"**Cell {_ratios(cell)}**: L = ({links}), {_limits(cell.artificial)}  \n"
+        f"{atlas.objective} {cell.area:.4f} in {_pieces(cell.pieces)} "
+        f"(search: {search}, {cell.evaluations} designs, {cell.seconds:.1f} s)"
+    )
+
+
+def atlas_cell_loaded(cell: AtlasCell, note: str = "") -> str:
+    """The status note when a cell's design moves into the sliders.
+
+    Examples
+    --------
+    >>> from ftws.atlas import AtlasCell
+    >>> cell = AtlasCell((0, 0), 1.0, 1.5, (0.86, 0.86, 1.29), ((-9, 9),) * 3, 2.5, 1, True,
+    ...                  10, 1.0, 0)
+    >>> atlas_cell_loaded(cell)
+    'Atlas cell l2/l1 = 1, l3/l1 = 1.5 loaded (its WF area: 2.5000).'
+    """
+    return f"Atlas cell {_ratios(cell)} loaded (its WF area: {cell.area:.4f}). {note}".strip()
+
+
+def atlas_cell_rejected(error: object) -> str:
+    """The atlas folder's text when a cell's design does not fit the GUI's controls.
+
+    Examples
+    --------
+    >>> atlas_cell_rejected("physical[2] (joint 3) must satisfy ...")
+    '⚠ **Cannot load this cell:** physical[2] (joint 3) must satisfy ...'
+    """
+    return f"⚠ **Cannot load this cell:** {error}"
 
 
 # -- the inspector ---------------------------------------------------------------------

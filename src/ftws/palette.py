@@ -15,6 +15,7 @@ __all__ = [
     "CANDIDATE_COLOR",
     "REGION_COLORS",
     "REGION_LABELS",
+    "TASK_COLORS",
     "TOLERANCE_EDGE_COLOR",
     "WF_COLOR",
     "tolerance_colors",
@@ -39,6 +40,12 @@ REGION_LABELS: dict[str, str] = {
     "W2": "W2 (joint 2 fails)",
     "W3": "W3 (joint 3 fails)",
     "WF": "WF (failure-tolerant)",
+}
+#: A task drawn over the regions: what lies in WF, what lies outside WF, where a path breaks.
+TASK_COLORS: dict[str, str] = {
+    "inside": "#000000",
+    "outside": "#C00000",
+    "break": "#C00000",
 }
 
 assert tuple(REGION_COLORS) == REGION_NAMES == tuple(REGION_LABELS)

@@ -6,7 +6,7 @@ cell survives. The GUI colours a cell by ``|S|``, from 0 (lost after any
 failure) to ``|F|`` (WF), on :func:`ftws.palette.tolerance_colors`' ramp:
 :func:`tolerance_layer` turns a map into one fill mesh per ``|S|`` and the
 cells' boundaries as segments. The per-joint failure probabilities the user
-types are checked by the core (:func:`ftws.tolerance.failure_weights`);
+types are checked by the core (:func:`ftws.probabilities.failure_weights`);
 :func:`probability_error` gives its message for the GUI to show, and
 :func:`point_survival` what the readout says of a clicked point.
 """
@@ -22,7 +22,8 @@ import shapely
 
 from ..names import N_JOINTS
 from ..palette import tolerance_colors
-from ..tolerance import ToleranceMap, failure_weights, tolerance_map
+from ..probabilities import failure_weights
+from ..tolerance import ToleranceMap, tolerance_map
 from ..workspace import Workspace
 from .meshes import mesh_from_geometry, segments_from_polylines
 

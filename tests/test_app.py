@@ -158,6 +158,7 @@ def test_a_panel_needs_only_the_session_interface() -> None:
         def __init__(self, server: viser.ViserServer) -> None:
             self.gui, self.scene, self.camera, self.name = server.gui, server.scene, None, "stub"
             self.design, self.frame = FIG1, None
+            self.failure_probability = gs.FAILURE_PROBABILITY
             self.lock = threading.RLock()
             self.subscribers: list = []
             self.submitted: list = []

@@ -108,3 +108,35 @@ def test_optimise_reports_bad_options(session: Session) -> None:
     assert panel.gui_job.content.startswith("⚠") and "symmetric" in panel.gui_job.content
     assert panel.last_result is None and not panel.gui_cancel.visible
     assert session.design == design
+
+
+def test_optimise_the_expected_area_with_the_maps_probabilities(session: Session) -> None:
+    panel = session.studies
+    p = (0.5, 0.25, 0.25)
+    session.set_failure_probability(p)
+    for k in (0, 1):
+        panel.gui_fixed[k].value = True
+    panel.gui_maxiter.value = 1
+    label = next(k for k, v in gs.OPTIMISE_OBJECTIVES.items() if v == "expected")
+    panel.gui_objective.value = label
+    assert panel.options().objective == "expected" and panel.options().failure_probability == p
+    job = panel.start_optimise()
+    assert job is not None and job.kwargs["objective"] == "expected"
+    assert job.join(180.0)
+    result = panel.last_result
+    assert result is not None and result.objective == "expected" and result.success
+    _wait(lambda: session.design.artificial[2] == result.artificial[2])
+    assert session.worker.wait_idle(30.0)
+    ws = session.frame.workspace
+    assert result.score == pytest.approx(ws.expected_area(p), rel=1e-12)
+    assert f"expected area {result.score:.4f}, WF {result.area:.4f}" in panel.gui_job.content
+
+
+def test_optimise_the_expected_area_refuses_bad_probabilities(session: Session) -> None:
+    panel = session.studies
+    session.set_failure_probability((0.0, 0.0, 0.0))
+    panel.gui_objective.value = next(
+        k for k, v in gs.OPTIMISE_OBJECTIVES.items() if v == "expected"
+    )
+    assert panel.start_optimise() is None
+    assert panel.gui_job.content.startswith("⚠ **Optimise:** failure_probability must be positive")

@@ -91,12 +91,18 @@ class StudiesPanel:
                 self.gui_connected = gui.add_checkbox("WF in one piece", True)
                 self.gui_links = gui.add_checkbox("Also link lengths (same total)", False)
                 self.gui_fixed = [gui.add_checkbox(f"Keep A{j} as it is", False) for j in JOINTS]
+                self.gui_objective = gui.add_dropdown(
+                    "Objective",
+                    tuple(texts.OPTIMISE_OBJECTIVES),
+                    hint="Maximise WF's area, or the expected area that stays reachable "
+                    "after one failure (with the tolerance map's probabilities p1-p3)",
+                )
                 self.gui_seed = gui.add_number("Seed", 0, min=0, max=MAX_SEED, step=1)
                 self.gui_maxiter = gui.add_slider(
                     "Generations", 1, MAX_GENERATIONS, 1, OptimiseOptions().maxiter
                 )
                 self.gui_optimise = gui.add_button(
-                    "Optimise", hint="Search artificial limits that maximise WF's area"
+                    "Optimise", hint="Search artificial limits that maximise the objective"
                 )
                 self.gui_optimise.on_click(lambda event: self.start_optimise())
             self.gui_job = gui.add_markdown("", visible=False)
@@ -115,6 +121,8 @@ class StudiesPanel:
             fixed=tuple(j for j, box in zip(JOINTS, self.gui_fixed) if box.value),
             seed=int(self.gui_seed.value),
             maxiter=int(self.gui_maxiter.value),
+            objective=texts.OPTIMISE_OBJECTIVES[str(self.gui_objective.value)],
+            failure_probability=self.session.failure_probability,
         )
 
     def _on_vary(self, event: Any) -> None:
@@ -247,7 +255,9 @@ class StudiesPanel:
         with self.session.locked():
             elapsed = time.perf_counter() - self._optimise_t0
             self.gui_progress.value = round(100.0 * min(max(fraction, 0.0), 1.0), 1)
-            self.gui_job.content = texts.optimise_progress(fraction, best, elapsed)
+            job = self.optimise_job
+            objective = "WF" if job is None else str(job.kwargs.get("objective", "WF"))
+            self.gui_job.content = texts.optimise_progress(fraction, best, elapsed, objective)
 
     def _optimise_done(self, result: OptimizeResult) -> None:
         self.last_result = result

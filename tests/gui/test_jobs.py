@@ -95,3 +95,20 @@ def test_optimise_job_reports_invalid_options_from_the_process() -> None:
     assert errors == ["maxiter must be an integer >= 0, got -1"]
     with pytest.raises(ValueError, match="must not hold 'progress'"):
         gs.OptimiseJob({"progress": None}, on_progress=print, on_done=print, on_error=print)
+
+
+def test_optimise_kwargs_for_the_expected_area() -> None:
+    options = gs.OptimiseOptions(objective="expected", failure_probability=(0.2, 0.1, 0.0))
+    kwargs = gs.optimise_kwargs(FIG1, options)
+    assert kwargs["objective"] == "expected"
+    assert kwargs["failure_probability"] == (0.2, 0.1, 0.0)
+    assert "objective" not in gs.optimise_kwargs(FIG1, gs.OptimiseOptions())  # WF, as before
+    with pytest.raises(ValueError, match=r"failure_probability\[0\] \(joint 1\) must be <= 1"):
+        gs.optimise_kwargs(
+            FIG1, gs.OptimiseOptions(objective="expected", failure_probability=(2.0, 0.1, 0.1))
+        )
+    with pytest.raises(ValueError, match="give exactly one of failure_probability"):
+        gs.optimise_kwargs(FIG1, gs.OptimiseOptions(objective="expected"))
+    with pytest.raises(ValueError, match="objective must be one of WF, expected, got 'margin'"):
+        gs.optimise_kwargs(FIG1, gs.OptimiseOptions(objective="margin"))
+    assert set(gs.OPTIMISE_OBJECTIVES.values()) == {"WF", "expected"}

@@ -23,6 +23,8 @@ from typing import Any
 
 from ..design import DEFAULT_MAXITER, OptimizeResult, optimize
 from ..names import FAILURE_TOLERANT, JOINTS
+from ..objectives import OBJECTIVES
+from ..probabilities import failure_weights
 from .constants import LINK_RANGE
 from .design import Design, compute_design
 from .parameters import parameter, parameter_value, with_parameter
@@ -138,6 +140,11 @@ class OptimiseOptions:
     seed : int
     maxiter : int
         Generations of differential evolution.
+    objective : {"WF", "expected"}
+        Maximise WF's area, or the expected area that stays reachable after
+        one failure of F (:func:`ftws.tolerance.expected_area`).
+    failure_probability : tuple of 3 float, optional
+        Each joint's failure probability, for ``objective="expected"``.
     """
 
     symmetric: bool = True
@@ -146,6 +153,8 @@ class OptimiseOptions:
     fixed: tuple[int, ...] = ()
     seed: int = 0
     maxiter: int = DEFAULT_MAXITER
+    objective: str = "WF"
+    failure_probability: tuple[float, float, float] | None = None
 
 
 def optimise_kwargs(design: Design, options: OptimiseOptions) -> dict[str, Any]:
@@ -163,11 +172,24 @@ def optimise_kwargs(design: Design, options: OptimiseOptions) -> dict[str, Any]:
     Traceback (most recent call last):
     ...
     ValueError: fixed: unknown joint 4; valid joints are 1, 2, 3
-    """
+    >>> kw = optimise_kwargs(PRESETS["Fig. 1"], OptimiseOptions(objective="expected",
+    ...                                                          failure_probability=(0.1, 0, 0)))
+    >>> kw["objective"], kw["failure_probability"]
+    ('expected', (0.1, 0, 0))
+    >>> optimise_kwargs(PRESETS["Fig. 1"], OptimiseOptions(objective="expected",
+    ...                                                    failure_probability=(0, 0, 0)))
+    Traceback (most recent call last):
+    ...
+    ValueError: failure_probability must be positive for at least one joint of the failure set (1, 2, 3), got (0.0, 0.0, 0.0)
+    """  # noqa: E501
     for joint in options.fixed:
         if isinstance(joint, bool) or joint not in JOINTS:
             valid = ", ".join(map(str, JOINTS))
             raise ValueError(f"fixed: unknown joint {joint!r}; valid joints are {valid}")
+    if options.objective not in OBJECTIVES:
+        raise ValueError(
+            f"objective must be one of {', '.join(OBJECTIVES)}, got {options.objective!r}"
+        )
     physical = None if all(b is None for b in design.physical) else list(design.physical)
     kwargs: dict[str, Any] = {
         "links": design.links,
@@ -180,6 +202,11 @@ def optimise_kwargs(design: Design, options: OptimiseOptions) -> dict[str, Any]:
         "seed": options.seed,
         "maxiter": options.maxiter,
     }
+    if options.objective == "expected":
+        # Checked here, before a process starts: the message names the field.
+        failure_weights(design.failures, options.failure_probability)
+        kwargs["objective"] = "expected"
+        kwargs["failure_probability"] = options.failure_probability
     if options.optimize_links:
         total = design.reach
         lo, hi = LINK_RANGE

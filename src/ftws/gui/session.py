@@ -58,6 +58,10 @@ class SessionInterface(Protocol):
     def frame(self) -> Frame | None:
         """The last frame drawn, or ``None`` before the first one."""
 
+    @property
+    def failure_probability(self) -> tuple[float, float, float]:
+        """Each joint's failure probability as the tolerance map's boxes show it (unchecked)."""
+
     def locked(self) -> AbstractContextManager[object]:
         """Hold the session's lock (re-entrant) while reading or writing its state or handles."""
 

@@ -57,6 +57,7 @@ __all__ = [
     "NOTHING_TO_EXPORT",
     "NO_JOINT",
     "NO_WHAT_IF",
+    "OPTIMISE_OBJECTIVES",
     "OPTIMISE_STARTING",
     "POINT_PROMPT",
     "READOUT_PENDING",
@@ -290,6 +291,11 @@ STUDIES_PROMPT = "Drag a slider to plot WF's area against it."
 OPTIMISE_STARTING = "Optimising: starting the search process…"
 #: The job line after Cancel.
 CANCELLING = "Cancelling…"
+#: The Optimise objective dropdown: its entries and the objective each names.
+OPTIMISE_OBJECTIVES: dict[str, str] = {
+    "WF area": "WF",
+    "Expected area after a failure (p of the tolerance map)": "expected",
+}
 #: Changes of WF's number of pieces the curve's summary lists.
 _MAX_TRANSITIONS = 4
 
@@ -390,15 +396,22 @@ def optimise_invalid(error: object) -> str:
     return f"⚠ **Optimise:** {error}"
 
 
-def optimise_progress(fraction: float, best: float, elapsed_s: float) -> str:
-    """The job line while the optimiser runs.
+def _objective_name(objective: str) -> str:
+    return "expected area" if objective == "expected" else objective
+
+
+def optimise_progress(fraction: float, best: float, elapsed_s: float, objective: str = "WF") -> str:
+    """The job line while the optimiser runs (``best``: the objective's best score so far).
 
     Examples
     --------
     >>> optimise_progress(0.5, 3.14159, 12.3)
     'Optimising: 50 % · best WF so far 3.1416 · 12 s'
+    >>> optimise_progress(0.5, 3.14159, 12.3, "expected")
+    'Optimising: 50 % · best expected area so far 3.1416 · 12 s'
     """
-    return f"Optimising: {100 * fraction:.0f} % · best WF so far {best:.4f} · {elapsed_s:.0f} s"
+    name = _objective_name(objective)
+    return f"Optimising: {100 * fraction:.0f} % · best {name} so far {best:.4f} · {elapsed_s:.0f} s"
 
 
 def _limits(artificial: Sequence[Sequence[float]]) -> str:
@@ -415,6 +428,8 @@ def optimum_summary(result: OptimizeResult, start_links: Sequence[float]) -> str
         The links the search started from; new ones are listed.
     """
     head = f"WF {result.area:.4f} in {_pieces(result.components)} with {_limits(result.artificial)}"
+    if result.objective != "WF":
+        head = f"{_objective_name(result.objective)} {result.score:.4f}, {head}"
     if tuple(result.links) != tuple(start_links):
         head += ", L = " + ", ".join(f"{v:.3f}" for v in result.links)
     return head

@@ -2,7 +2,8 @@
 
 One server and one page serve every test in this module; each test starts from
 the Fig. 1 preset. Pictures are checked on screenshot pixels, not on the DOM.
-Set ``FTWS_UPDATE_DOCS=1`` to also rewrite ``docs/gui.png`` and ``docs/inspector.png``.
+Set ``FTWS_UPDATE_DOCS=1`` to also rewrite ``docs/gui.png``, ``docs/inspector.png`` and
+``docs/gui_tolerance_map.png``.
 """
 
 from __future__ import annotations
@@ -43,6 +44,7 @@ VIEWPORT = {"width": 1400, "height": 900}
 DOCS_VIEWPORT = {"width": 1800, "height": 1300}
 DOCS_PNG = Path(__file__).resolve().parents[1] / "docs" / "gui.png"
 INSPECTOR_PNG = DOCS_PNG.with_name("inspector.png")
+TOLERANCE_MAP_PNG = DOCS_PNG.with_name("gui_tolerance_map.png")
 FIG1_SHARE = "WF = 9.1 % of W0"
 _BASELINE: dict[str, np.ndarray] = {}  # the Fig. 1 picture right after loading
 
@@ -578,7 +580,19 @@ def test_tolerance_map_layer_is_drawn_and_read_out(page) -> None:
     )
     # WF's cell covers WF's own fill: its colour is the map's now.
     assert _count(img, WF_RGB, WF_TOL) < 0.05 * _count(before, WF_RGB, WF_TOL)
-    (MAP_PNG).write_bytes(page.screenshot())
+    MAP_PNG.write_bytes(page.screenshot())
+    if os.environ.get("FTWS_UPDATE_DOCS") == "1":
+        page.set_viewport_size(DOCS_VIEWPORT)
+        page.wait_for_timeout(500)
+        _press(page, "Fit view")
+        _wait_for_stable(page, lambda img: _count(img, MAP_ALL_RGB, MAP_TOL) > 2000)
+        page.get_by_text("Expected area after one failure").first.scroll_into_view_if_needed()
+        page.wait_for_timeout(300)
+        TOLERANCE_MAP_PNG.write_bytes(page.screenshot())
+        page.set_viewport_size(VIEWPORT)
+        page.wait_for_timeout(500)
+        _press(page, "Fit view")
+        _wait_for_stable(page, lambda img: _count(img, MAP_ALL_RGB, MAP_TOL) > 2000)
     _wait_for_text(page, "p = 0.01, 0.01, 0.01, 3 joints in F")
     table = page.locator("table").nth(1).inner_text()
     assert "{1, 2, 3}" in table and "1.788" in table  # WF's cell: Fig. 1's WF area

@@ -92,6 +92,8 @@ def test_optimiser_texts() -> None:
         seconds=2.5,
         stopped=False,
         success=True,
+        objective="WF",
+        score=5.29,
     )
     summary = gs.optimum_summary(result, (1.0, 2.0, 1.0))  # type: ignore[arg-type]
     assert summary == (
@@ -106,6 +108,10 @@ def test_optimiser_texts() -> None:
     assert gs.optimise_ended(result, summary).endswith("Sliders unchanged.")  # type: ignore[arg-type]
     result.stopped, result.success = False, False
     assert gs.optimise_ended(result, summary).startswith("No design with WF in one piece")  # type: ignore[arg-type]
+    result.objective, result.score = "expected", 7.5
+    assert gs.optimum_summary(result, (1.0, 2.0, 1.0)).startswith(  # type: ignore[arg-type]
+        "expected area 7.5000, WF 5.2900 in 1 piece with A1 = [-11.00, 11.00]°"
+    )
 
 
 def test_colours_come_from_the_palette() -> None:

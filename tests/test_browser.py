@@ -2,7 +2,8 @@
 
 One server and one page serve every test in this module; each test starts from
 the Fig. 1 preset. Pictures are checked on screenshot pixels, not on the DOM.
-Set ``FTWS_UPDATE_DOCS=1`` to also rewrite ``docs/gui.png`` and ``docs/inspector.png``.
+Set ``FTWS_UPDATE_DOCS=1`` to also rewrite ``docs/gui.png``, ``docs/inspector.png`` and
+``docs/gui_tolerance_map.png``.
 """
 
 from __future__ import annotations
@@ -20,10 +21,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+import shapely.geometry
 from PIL import Image
 from scipy import ndimage
 
 from ftws import gui as gs
+from ftws.palette import tolerance_colors
 
 CHROMIUM = Path("/usr/bin/chromium")
 FLAGS = [
@@ -41,6 +44,7 @@ VIEWPORT = {"width": 1400, "height": 900}
 DOCS_VIEWPORT = {"width": 1800, "height": 1300}
 DOCS_PNG = Path(__file__).resolve().parents[1] / "docs" / "gui.png"
 INSPECTOR_PNG = DOCS_PNG.with_name("inspector.png")
+TOLERANCE_MAP_PNG = DOCS_PNG.with_name("gui_tolerance_map.png")
 FIG1_SHARE = "WF = 9.1 % of W0"
 _BASELINE: dict[str, np.ndarray] = {}  # the Fig. 1 picture right after loading
 
@@ -422,7 +426,7 @@ def test_presets_save_load_and_export(page, tmp_path: Path) -> None:
         _press(page, "Load design (JSON)")
     chooser.value.set_files(str(bad_file))
     _wait_for_text(page, "Could not load bad.json")
-    _wait_for_text(page, "links must be a list of 3 entries")
+    _wait_for_text(page, "links must have 3 entries")
 
 
 def _check_png(data: bytes) -> None:
@@ -548,3 +552,127 @@ def test_inspector_shows_manifolds_verdict_and_what_if(page) -> None:
         page.set_viewport_size(VIEWPORT)
         page.wait_for_timeout(500)
     _press(page, "Close inspector")
+
+
+# -- the tolerance map and GeoJSON (issue 12) ---------------------------------------------
+
+# The map's opaque cells, ftws.palette.tolerance_colors(3) (viridis #440154, #31688e,
+# #35b779, #fde725 for 0 to 3 failures survived), as Chromium's SwiftShader renders
+# them through three.js's standard material (measured: the hues and the order of
+# lightness are kept, saturated yellow loses up to 62 in one channel).
+MAP_RENDERED = {0: (47, 0, 72), 1: (26, 106, 152), 2: (85, 193, 138), 3: (228, 218, 99)}
+MAP_ALL_RGB, MAP_TWO_RGB = MAP_RENDERED[3], MAP_RENDERED[2]  # survives all 3 (WF), or 2
+MAP_TOL = 20
+assert len(tolerance_colors(3)) == len(MAP_RENDERED)
+MAP_PNG = Path(os.environ.get("TMPDIR", "/tmp")) / "ftws-tolerance-map.png"
+
+
+def test_tolerance_map_layer_is_drawn_and_read_out(page) -> None:
+    before = _reset(page)
+    assert _count(before, MAP_ALL_RGB, MAP_TOL) < 500  # nothing of the map yet (a few edge pixels)
+    _checkbox(page, "Show tolerance map").check()
+    _wait_for_text(page, "Expected area after one failure")
+    img = _wait_for_stable(
+        page,
+        lambda img: (
+            _count(img, MAP_ALL_RGB, MAP_TOL) > 2000 and _count(img, MAP_TWO_RGB, MAP_TOL) > 2000
+        ),
+    )
+    # WF's cell covers WF's own fill: its colour is the map's now.
+    assert _count(img, WF_RGB, WF_TOL) < 0.05 * _count(before, WF_RGB, WF_TOL)
+    MAP_PNG.write_bytes(page.screenshot())
+    if os.environ.get("FTWS_UPDATE_DOCS") == "1":
+        page.set_viewport_size(DOCS_VIEWPORT)
+        page.wait_for_timeout(500)
+        _press(page, "Fit view")
+        _wait_for_stable(page, lambda img: _count(img, MAP_ALL_RGB, MAP_TOL) > 2000)
+        page.get_by_text("Expected area after one failure").first.scroll_into_view_if_needed()
+        page.wait_for_timeout(300)
+        TOLERANCE_MAP_PNG.write_bytes(page.screenshot())
+        page.set_viewport_size(VIEWPORT)
+        page.wait_for_timeout(500)
+        _press(page, "Fit view")
+        _wait_for_stable(page, lambda img: _count(img, MAP_ALL_RGB, MAP_TOL) > 2000)
+    _wait_for_text(page, "p = 0.01, 0.01, 0.01, 3 joints in F")
+    table = page.locator("table").nth(1).inner_text()
+    assert "{1, 2, 3}" in table and "1.788" in table  # WF's cell: Fig. 1's WF area
+    _click_colour(page, MAP_ALL_RGB, MAP_TOL)
+    _wait_for_text(page, "Survives the failure of joints {1, 2, 3} (3 of 3)")
+    assert "survival probability 1" in page.get_by_text("(3 of 3)").first.inner_text()
+    _press(page, "Close inspector")
+    # A bad probability: the core's message naming the field, never a traceback.
+    box = _row(page, "p2 (joint 2 fails)").locator("input.mantine-NumberInput-input")
+    box.fill("-0.5")
+    _wait_for_text(page, "failure_probability[1] (joint 2) must be >= 0, got -0.5")
+    box.fill("0.01")
+    _wait_for_text(page, "p = 0.01, 0.01, 0.01")
+    _checkbox(page, "Show tolerance map").uncheck()
+    _wait_for_picture(page, lambda img: _count(img, WF_RGB, WF_TOL) > 2000)
+
+
+def test_export_geojson_downloads_regions_and_cells(page) -> None:
+    _reset(page)
+    with page.expect_download(timeout=30_000) as info:
+        _press(page, "Export GeoJSON")
+    assert info.value.suggested_filename == "ftws-workspace.geojson"
+    collection = json.loads(Path(info.value.path()).read_text())
+    assert collection["type"] == "FeatureCollection"
+    features = {f["properties"]["name"]: f for f in collection["features"]}
+    assert set(features) >= {"W0", "W1", "W2", "W3", "WF", "S{1,2,3}", "S{}"}
+    wf = features["WF"]
+    # The readout's WF area (3 decimals) is the feature's exact area, and its
+    # polygon's area agrees within the chord error (0.1 % here).
+    assert f"{wf['properties']['area']:.3f}" in _readout(page)
+    polygon = shapely.geometry.shape(wf["geometry"])
+    assert polygon.area == pytest.approx(wf["properties"]["area"], rel=1e-3)
+    cell = features["S{1,2,3}"]["properties"]
+    assert cell["area"] == pytest.approx(wf["properties"]["area"], rel=1e-12)
+    assert cell["survival"] == pytest.approx(1.0)
+    assert collection["properties"]["expected_area"] > wf["properties"]["area"]
+
+
+# -- the design atlas (issue 13) -------------------------------------------------------------
+
+ATLAS_FILE = Path(__file__).resolve().parent / "data" / "atlas-3x2.jsonl"
+ATLAS_PNG = Path(os.environ.get("TMPDIR", "/tmp")) / "ftws-atlas-panel.png"
+
+
+def _slider_value(page, label: str) -> float:
+    return float(_row(page, label).locator("[role=slider]").get_attribute("aria-valuenow"))
+
+
+def test_atlas_file_loads_and_a_chosen_cell_moves_the_sliders(page) -> None:
+    _reset(page)
+    page.get_by_text("Atlas", exact=True).first.click()  # open the folder
+    with page.expect_file_chooser() as chooser:
+        _press(page, "Load atlas (JSONL or JSON)")
+    chooser.value.set_files(str(ATLAS_FILE))
+    _wait_for_text(page, "3 × 2 cells (6 finished, 0 failed)")
+    heat = page.locator("img").filter(has=None).last
+    heat.wait_for(state="visible", timeout=10_000)
+    box = heat.bounding_box()
+    assert box is not None and box["width"] > 200 and box["height"] > 150
+    # Choose l2/l1 = 1.5 (l3/l1 stays at its first value, 0.5): the cell's design loads.
+    _row(page, "l2 / l1").locator("input").first.click()
+    page.get_by_role("option", name="1.5", exact=True).click()
+    _wait_for_text(page, "Atlas cell l2/l1 = 1.5, l3/l1 = 0.5 loaded")
+    page.wait_for_function(
+        "() => !document.body.innerText.includes('WF = 9.1 % of W0')", timeout=20_000
+    )
+    assert _slider_value(page, "Link 1") == pytest.approx(1.0)
+    assert _slider_value(page, "Link 2") == pytest.approx(1.5)
+    assert _slider_value(page, "Link 3") == pytest.approx(0.5)
+    # The atlas's best cell: links (6, 6, 9) / 7.
+    _press(page, "Best cell")
+    _wait_for_text(page, "Atlas cell l2/l1 = 1, l3/l1 = 1.5 loaded")
+    page.wait_for_function(
+        "() => { const labels = [...document.querySelectorAll('label')];"
+        " const row = labels.find(e => e.textContent.trim() === 'Link 3')"
+        ".closest('.mantine-Flex-root');"
+        " return Math.abs(parseFloat(row.querySelector('[role=slider]')"
+        ".getAttribute('aria-valuenow')) - 9 / 7) < 0.011; }",
+        timeout=20_000,
+    )
+    heat.scroll_into_view_if_needed()
+    ATLAS_PNG.write_bytes(page.screenshot())
+    page.get_by_text("Atlas", exact=True).first.click()  # close the folder again

@@ -11,6 +11,8 @@ pure logic of :mod:`ftws.gui.studies`, :mod:`ftws.gui.jobs` and
   whole range on a thread.
 * **Optimise** runs :func:`ftws.optimize` in a separate process with a
   progress bar and **Cancel**, then moves the sliders to the optimum.
+* **Atlas** (a folder of its own, :mod:`ftws.app_atlas`) loads an atlas file,
+  shows its heat map and loads a cell's design.
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ import threading
 import time
 from typing import Any
 
+from .app_atlas import AtlasPanel
 from .design import OptimizeResult
 from .gui import texts
 from .gui.constants import MAX_GENERATIONS, MAX_SEED
@@ -88,18 +91,26 @@ class StudiesPanel:
                 self.gui_connected = gui.add_checkbox("WF in one piece", True)
                 self.gui_links = gui.add_checkbox("Also link lengths (same total)", False)
                 self.gui_fixed = [gui.add_checkbox(f"Keep A{j} as it is", False) for j in JOINTS]
+                self.gui_objective = gui.add_dropdown(
+                    "Objective",
+                    tuple(texts.OPTIMISE_OBJECTIVES),
+                    hint="Maximise WF's area, or the expected area that stays reachable "
+                    "after one failure (with the tolerance map's probabilities p1-p3)",
+                )
                 self.gui_seed = gui.add_number("Seed", 0, min=0, max=MAX_SEED, step=1)
                 self.gui_maxiter = gui.add_slider(
                     "Generations", 1, MAX_GENERATIONS, 1, OptimiseOptions().maxiter
                 )
                 self.gui_optimise = gui.add_button(
-                    "Optimise", hint="Search artificial limits that maximise WF's area"
+                    "Optimise", hint="Search artificial limits that maximise the objective"
                 )
                 self.gui_optimise.on_click(lambda event: self.start_optimise())
             self.gui_job = gui.add_markdown("", visible=False)
             self.gui_progress = gui.add_progress_bar(0.0, visible=False)
             self.gui_cancel = gui.add_button("Cancel", visible=False, color="red")
             self.gui_cancel.on_click(lambda event: self.cancel())
+            #: Load an atlas file, see its heat map, load a cell's design.
+            self.atlas = AtlasPanel(self.session)
 
     def options(self) -> OptimiseOptions:
         """The Optimise options the controls show."""
@@ -110,6 +121,8 @@ class StudiesPanel:
             fixed=tuple(j for j, box in zip(JOINTS, self.gui_fixed) if box.value),
             seed=int(self.gui_seed.value),
             maxiter=int(self.gui_maxiter.value),
+            objective=texts.OPTIMISE_OBJECTIVES[str(self.gui_objective.value)],
+            failure_probability=self.session.failure_probability,
         )
 
     def _on_vary(self, event: Any) -> None:
@@ -242,7 +255,9 @@ class StudiesPanel:
         with self.session.locked():
             elapsed = time.perf_counter() - self._optimise_t0
             self.gui_progress.value = round(100.0 * min(max(fraction, 0.0), 1.0), 1)
-            self.gui_job.content = texts.optimise_progress(fraction, best, elapsed)
+            job = self.optimise_job
+            objective = "WF" if job is None else str(job.kwargs.get("objective", "WF"))
+            self.gui_job.content = texts.optimise_progress(fraction, best, elapsed, objective)
 
     def _optimise_done(self, result: OptimizeResult) -> None:
         self.last_result = result

@@ -15,11 +15,15 @@ write handles. One job per module:
 - :mod:`~ftws.gui.meshes`: regions into fill meshes and line segments;
 - :mod:`~ftws.gui.style`: colours, line widths and point sizes;
 - :mod:`~ftws.gui.layout`: camera fit, layer heights, grid and joint-space cube placement;
-- :mod:`~ftws.gui.texts`: every markdown and HTML text the GUI shows;
+- :mod:`~ftws.gui.texts`: every markdown and HTML text the GUI shows, but the inspector's
+  verdict lines and projection bars, which are :mod:`~ftws.gui.inspector_texts`;
+- :mod:`~ftws.gui.tolerance_map`: the tolerance-map layer (cells by failures survived);
+- :mod:`~ftws.gui.atlas`: an uploaded design atlas, its heat map and a cell's design;
 - :mod:`~ftws.gui.parameters`: the parameters a study runs over (A3, A3.lo, L2, ...);
 - :mod:`~ftws.gui.studies`: the WF-area curve and its plot layout;
 - :mod:`~ftws.gui.jobs`: the Sweep and Optimise background jobs;
 - :mod:`~ftws.gui.inspection`: the point inspector's computation and rules;
+- :mod:`~ftws.gui.cube`: the joint-space cube's geometry (radians);
 - :mod:`~ftws.gui.session`: the interface through which panels use their session.
 
 Every public name of these modules is also importable from ``ftws.gui`` itself.
@@ -27,6 +31,16 @@ Every public name of these modules is also importable from ``ftws.gui`` itself.
 
 from __future__ import annotations
 
+from .atlas import (
+    FIGURE_LOCK,
+    HEAT_MAP_DPI,
+    HeatMap,
+    LoadedAtlas,
+    cell_design,
+    heat_map,
+    ratio_labels,
+    read_atlas,
+)
 from .constants import (
     ANGLE_RANGE_DEG,
     ANGLE_STEP_DEG,
@@ -34,6 +48,8 @@ from .constants import (
     DEFAULT_PHYSICAL_DEG,
     DESIGN_FORMAT,
     DESIGN_VERSION,
+    FAILURE_PROBABILITY,
+    FAILURE_PROBABILITY_STEP,
     LINK_RANGE,
     LINK_STEP,
     LINK_TYPED_STEP,
@@ -41,6 +57,13 @@ from .constants import (
     MAX_SEED,
     RAY_PARALLEL_TOL,
     REACH_TOL,
+)
+from .cube import (
+    box_segments,
+    covered_intervals,
+    interval_pieces,
+    lock_plane,
+    manifold_segments,
 )
 from .design import (
     Design,
@@ -74,6 +97,7 @@ from .inspection import (
     tool_position,
     what_if_path,
 )
+from .inspector_texts import projection_bars_html, verdict_markdown
 from .jobs import OptimiseJob, OptimiseOptions, SweepJob, design_from_result, optimise_kwargs
 from .layers import Layer, LayerCache, region_key
 from .layout import (
@@ -97,6 +121,7 @@ from .layout import (
     MARKER_Z,
     REFIT_RATIO,
     TICK_OFFSET,
+    TOLERANCE_EDGE_LIFT,
     VIEWS,
     CameraPose,
     CubeFrame,
@@ -140,6 +165,10 @@ from .style import (
     ARM_RGB,
     AXIS_PX,
     AXIS_RGB,
+    BAR_COVERED_COLOR,
+    BAR_OUTLINE_COLOR,
+    BAR_TRACK_COLOR,
+    BAR_UNCOVERED_COLOR,
     CANDIDATES_LAYER,
     CUBE_AXES_PX,
     CUBE_BOX_PX,
@@ -171,12 +200,15 @@ from .style import (
     POSE_RGB,
     POST_RGB,
     TICK_LABEL_SCALE,
+    TOLERANCE_LAYER,
+    TOLERANCE_STYLE,
     WF_COLOR,
     LayerStyle,
     hex_to_rgb,
     layer_styles,
 )
 from .texts import (
+    ATLAS_PROMPT,
     CANCELLING,
     CUBE_LEGEND,
     FOLLOW,
@@ -185,12 +217,20 @@ from .texts import (
     NO_JOINT,
     NO_WHAT_IF,
     NOTHING_TO_EXPORT,
+    OPTIMISE_OBJECTIVES,
     OPTIMISE_STARTING,
     POINT_PROMPT,
     READOUT_PENDING,
     STARTING,
     STUDIES_PROMPT,
+    TOLERANCE_OFF,
+    atlas_cell,
+    atlas_cell_loaded,
+    atlas_cell_rejected,
+    atlas_load_failed,
+    atlas_loaded,
     curve_summary,
+    geojson_failed,
     inspect_failed,
     invalid_design,
     job_failed,
@@ -212,9 +252,19 @@ from .texts import (
     readout_markdown,
     ready_status,
     status_markdown,
+    survival_markdown,
     sweep_ended,
     sweep_started,
+    tolerance_legend,
+    tolerance_readout,
     verdict_heading,
+)
+from .tolerance_map import (
+    PointSurvival,
+    ToleranceLayer,
+    point_survival,
+    probability_error,
+    tolerance_layer,
 )
 from .worker import LatestWorker, WorkerStats, percentile
 
@@ -232,11 +282,22 @@ __all__ = [
     "ARM_RGB",
     "ARM_Z",
     "artificial_limits",
+    "atlas_cell",
+    "atlas_cell_loaded",
+    "atlas_cell_rejected",
+    "atlas_load_failed",
+    "atlas_loaded",
+    "ATLAS_PROMPT",
     "AXIS_PX",
     "AXIS_RGB",
+    "BAR_COVERED_COLOR",
+    "BAR_OUTLINE_COLOR",
+    "BAR_TRACK_COLOR",
+    "BAR_UNCOVERED_COLOR",
     "BASE_ASPECT",
     "BASE_SIZE",
     "BASE_Z",
+    "box_segments",
     "build_frame",
     "build_inspection",
     "BUSY_DELAY_S",
@@ -246,11 +307,13 @@ __all__ = [
     "CANCELLING",
     "CANDIDATE_REGIONS",
     "CANDIDATES_LAYER",
+    "cell_design",
     "changed_parameter",
     "check_design",
     "clamp_design",
     "clamp_pose_deg",
     "compute_design",
+    "covered_intervals",
     "cube_axes",
     "CUBE_AXES_PX",
     "CUBE_BOX_PX",
@@ -280,11 +343,15 @@ __all__ = [
     "design_from_result",
     "DESIGN_VERSION",
     "EDGE_LIFT",
+    "FAILURE_PROBABILITY",
+    "FAILURE_PROBABILITY_STEP",
     "family",
+    "FIGURE_LOCK",
     "FIT_MARGIN",
     "FOLLOW",
     "FOV_RAD",
     "Frame",
+    "geojson_failed",
     "GRID_CELL",
     "GRID_CELL_RGB",
     "grid_extent",
@@ -294,6 +361,9 @@ __all__ = [
     "HANDLE_SCALE",
     "HANDLE_UNREACHABLE",
     "HANDLE_Z",
+    "heat_map",
+    "HEAT_MAP_DPI",
+    "HeatMap",
     "hex_to_rgb",
     "INSIDE_PX",
     "INSIDE_RGB",
@@ -302,6 +372,7 @@ __all__ = [
     "Inspection",
     "InspectionRequest",
     "INSPECTOR_PROMPT",
+    "interval_pieces",
     "invalid_design",
     "job_failed",
     "joint_from_label",
@@ -325,11 +396,14 @@ __all__ = [
     "LINK_TYPED_STEP",
     "load_failed",
     "loaded_note",
+    "LoadedAtlas",
+    "lock_plane",
     "LOCK_PLANE_OPACITY",
     "lock_range",
     "LOCK_RGB",
     "LOCKED_JOINT_SIZE",
     "LOCKED_JOINT_Z",
+    "manifold_segments",
     "MARKER_PX",
     "MARKER_RGB",
     "MARKER_SIZE",
@@ -347,6 +421,7 @@ __all__ = [
     "optimise_ended",
     "optimise_invalid",
     "optimise_kwargs",
+    "OPTIMISE_OBJECTIVES",
     "optimise_progress",
     "OPTIMISE_STARTING",
     "OptimiseJob",
@@ -357,8 +432,8 @@ __all__ = [
     "OUTSIDE_RGB",
     "padded_segments",
     "Pair",
-    "Parameter",
     "parameter",
+    "Parameter",
     "parameter_label",
     "parameter_range",
     "parameter_value",
@@ -370,12 +445,18 @@ __all__ = [
     "plot_title",
     "point_heading",
     "POINT_PROMPT",
+    "point_survival",
+    "PointSurvival",
     "POSE_RGB",
     "POST_RGB",
     "preset_note",
     "PRESETS",
+    "probability_error",
+    "projection_bars_html",
+    "ratio_labels",
     "RAY_PARALLEL_TOL",
     "REACH_TOL",
+    "read_atlas",
     "readout_markdown",
     "READOUT_PENDING",
     "ready_status",
@@ -388,6 +469,7 @@ __all__ = [
     "STARTING",
     "status_markdown",
     "STUDIES_PROMPT",
+    "survival_markdown",
     "sweep_ended",
     "sweep_grid",
     "SWEEP_POINTS",
@@ -395,11 +477,20 @@ __all__ = [
     "SweepJob",
     "TICK_LABEL_SCALE",
     "TICK_OFFSET",
+    "TOLERANCE_EDGE_LIFT",
+    "TOLERANCE_LAYER",
+    "tolerance_layer",
+    "tolerance_legend",
+    "TOLERANCE_OFF",
+    "tolerance_readout",
+    "TOLERANCE_STYLE",
+    "ToleranceLayer",
     "tool_position",
     "UpdateRequest",
     "uplot_layout",
     "VALUE_DIGITS",
     "verdict_heading",
+    "verdict_markdown",
     "VIEWS",
     "WF_COLOR",
     "what_if_path",

@@ -8,6 +8,8 @@ widths, heights, the camera's fit) live in :mod:`ftws.gui.style` and
 
 from __future__ import annotations
 
+from ..robot import DESIGN_FORMAT, DESIGN_VERSION
+
 __all__ = [
     "ANGLE_RANGE_DEG",
     "ANGLE_STEP_DEG",
@@ -15,6 +17,8 @@ __all__ = [
     "DEFAULT_PHYSICAL_DEG",
     "DESIGN_FORMAT",
     "DESIGN_VERSION",
+    "FAILURE_PROBABILITY",
+    "FAILURE_PROBABILITY_STEP",
     "LINK_RANGE",
     "LINK_STEP",
     "LINK_TYPED_STEP",
@@ -38,10 +42,8 @@ ANGLE_STEP_DEG = 0.5
 DEFAULT_PHYSICAL_DEG = 170.0
 #: A computation running longer than this shows the busy indicator (seconds).
 BUSY_DELAY_S = 0.1
-#: Tag written into saved design files.
-DESIGN_FORMAT = "ftws-design"
-#: Version of the design file format.
-DESIGN_VERSION = 1
+# DESIGN_FORMAT and DESIGN_VERSION, the tag and version of saved design files,
+# are the core's (ftws.robot), re-exported here for the GUI.
 #: A click ray whose direction has |z| below this runs along the plane and misses it.
 RAY_PARALLEL_TOL = 1e-12
 #: Reaches closer than this (length units) are equal; also the floor of a fitted reach.
@@ -50,3 +52,8 @@ REACH_TOL = 1e-9
 MAX_GENERATIONS = 60
 #: Largest seed the Optimise box accepts (a 31-bit integer).
 MAX_SEED = 2**31 - 1
+#: Each joint's failure probability before the user types one (equal: every
+#: joint of F is then equally likely to be the one that fails).
+FAILURE_PROBABILITY = (0.01, 0.01, 0.01)
+#: Step of the failure-probability boxes.
+FAILURE_PROBABILITY_STEP = 0.001

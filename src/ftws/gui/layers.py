@@ -19,9 +19,11 @@ from typing import TypeVar, cast
 import numpy as np
 import numpy.typing as npt
 
+from ..names import PRE_FAILURE, post_failure_region
 from ..regions import Region
 from ..workspace import Workspace
 from . import meshes
+from .tolerance_map import ToleranceLayer, tolerance_layer
 
 __all__ = ["Layer", "LayerCache", "region_key"]
 
@@ -49,47 +51,34 @@ class Layer:
     segments: npt.NDArray[np.float32]
 
 
-class _Identity:
-    """A region's identity as a hashable key; holding the region keeps its ``id`` unique."""
-
-    __slots__ = ("region",)
-
-    def __init__(self, region: object) -> None:
-        self.region = region
-
-    def __hash__(self) -> int:
-        return id(self.region)
-
-    def __eq__(self, other: object) -> bool:
-        return isinstance(other, _Identity) and other.region is self.region
-
-
 def region_key(region: Region) -> Hashable:
-    """The key :class:`LayerCache` stores a region's drawing data under.
+    """The key :class:`LayerCache` stores a region's drawing data under: ``region.key``.
 
     This is the one place the GUI states the contract it relies on: two
-    regions with the same key have the same drawing data. A region's stable
-    ``key`` attribute (the inputs it depends on) is used when it has one;
-    otherwise its identity, since the engine's cache hands back the same
-    object while the inputs are unchanged. Once every ``Region`` carries a
-    ``key``, this function becomes ``return region.key``.
+    regions with the same key have the same drawing data. The engine sets
+    :attr:`ftws.regions.Region.key` to the inputs a region depends on (for
+    the regions of :func:`ftws.compute`, the engine cache's key), so equal
+    keys mean equal regions even when the engine built them again.
 
     Examples
     --------
-    >>> class Plain: ...
-    >>> a, b = Plain(), Plain()
-    >>> region_key(a) == region_key(a), region_key(a) == region_key(b)
-    (True, False)
+    >>> from ftws import compute
+    >>> from ftws.workspace import clear_cache
+    >>> a = compute((1, 2, 1), [(-11, 11), (-100, 100), (-150, 150)]).regions["W1"]
+    >>> clear_cache()
+    >>> b = compute((1, 2, 1), [(-11, 11), (-100, 100), (-90, 90)]).regions["W1"]  # W1 ignores A3
+    >>> a is b, region_key(a) == region_key(b)
+    (False, True)
     """
-    key = getattr(region, "key", None)
-    return _Identity(region) if key is None else key
+    return region.key
 
 
 class LayerCache:
     """Drawing data of each region, kept while the engine returns a region of the same key.
 
     The data are the :class:`Layer` (fill mesh and boundary segments) and the
-    candidate-arc segments of a region, stored under :func:`region_key`.
+    candidate-arc segments of a region, stored under :func:`region_key`, and
+    the tolerance-map layer of the regions it is made of.
     Use one cache per worker (it is thread-safe, but two writers would only
     evict each other's data).
 
@@ -130,7 +119,9 @@ class LayerCache:
         return len(self._entries)
 
     def _get(self, region: Region, what: str, build: Callable[[], _T]) -> _T:
-        key = region_key(region)
+        return self._get_key(region_key(region), what, build)
+
+    def _get_key(self, key: Hashable, what: str, build: Callable[[], _T]) -> _T:
         with self._entries_lock:
             entry = self._entries.get(key)
             if entry is not None:
@@ -157,6 +148,17 @@ class LayerCache:
             return Layer(name, vertices, faces, segments)
 
         return self._get(region, "layer", build)
+
+    def tolerance(self, ws: Workspace) -> ToleranceLayer:
+        """The tolerance-map layer of ``ws`` (:func:`ftws.gui.tolerance_map.tolerance_layer`).
+
+        Kept under the keys of the regions the map is made of (W0 and ``W_i``
+        for ``i`` in F) and the failure set: the same layer object comes back
+        while none of them changed.
+        """
+        names = [PRE_FAILURE, *(post_failure_region(j) for j in ws.robot.failures)]
+        key = ("tolerance", tuple(region_key(ws.regions[n]) for n in names), ws.robot.failures)
+        return self._get_key(key, "tolerance", lambda: tolerance_layer(ws))
 
     def candidates(self, ws: Workspace, names: Sequence[str]) -> npt.NDArray[np.float32]:
         """Candidate arcs of the regions ``names`` of ``ws``, joined into one segment array.

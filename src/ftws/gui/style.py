@@ -13,7 +13,7 @@ import math
 from dataclasses import dataclass
 
 from ..names import FAILURE_TOLERANT, PRE_FAILURE, REGION_NAMES
-from ..palette import CANDIDATE_COLOR, REGION_COLORS, WF_COLOR
+from ..palette import CANDIDATE_COLOR, REGION_COLORS, TOLERANCE_EDGE_COLOR, WF_COLOR
 
 __all__ = [
     "AMBIENT_INTENSITY",
@@ -21,6 +21,10 @@ __all__ = [
     "ARM_RGB",
     "AXIS_PX",
     "AXIS_RGB",
+    "BAR_COVERED_COLOR",
+    "BAR_OUTLINE_COLOR",
+    "BAR_TRACK_COLOR",
+    "BAR_UNCOVERED_COLOR",
     "CANDIDATES_LAYER",
     "CUBE_AXES_PX",
     "CUBE_BOX_PX",
@@ -53,6 +57,8 @@ __all__ = [
     "POSE_RGB",
     "POST_RGB",
     "TICK_LABEL_SCALE",
+    "TOLERANCE_LAYER",
+    "TOLERANCE_STYLE",
     "WF_COLOR",
     "hex_to_rgb",
     "layer_styles",
@@ -62,6 +68,8 @@ __all__ = [
 CANDIDATES_LAYER = "candidates"
 #: The toggleable layers: the regions, then the candidate arcs.
 LAYER_NAMES: tuple[str, ...] = (*REGION_NAMES, CANDIDATES_LAYER)
+#: The tolerance-map layer (its own switch, drawn over the region fills).
+TOLERANCE_LAYER = "map"
 
 RGB = tuple[int, int, int]
 
@@ -152,6 +160,15 @@ CUBE_POST_SIZE = 0.05
 #: Scale of the cube's labels.
 CUBE_LABEL_SCALE = 0.9
 
+# -- the inspector's projection bars ---------------------------------------------------
+
+#: The bar's track, the covered projection (green), the uncovered lock angles
+#: (red) and the outline of A_i.
+BAR_TRACK_COLOR = "#e6e6e6"
+BAR_COVERED_COLOR = "#2ca02c"
+BAR_UNCOVERED_COLOR = "#d62728"
+BAR_OUTLINE_COLOR = "#222222"
+
 # -- the design-studies plot -----------------------------------------------------------
 
 #: The dashed curve of WF's number of pieces (WF's area is drawn in ``WF_COLOR``).
@@ -217,3 +234,14 @@ def layer_styles() -> dict[str, LayerStyle]:
         label="candidate arcs",
     )
     return styles
+
+
+#: The tolerance map: opaque cells (their colours are the ramp's, read exactly
+#: against the legend) with thin dark edges between them.
+TOLERANCE_STYLE = LayerStyle(
+    color=TOLERANCE_EDGE_COLOR,
+    edge_color=TOLERANCE_EDGE_COLOR,
+    fill_opacity=1.0,
+    line_px=1.0,
+    label="tolerance map",
+)

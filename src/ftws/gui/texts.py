@@ -1,9 +1,9 @@
 """Every text the GUI writes into its markdown and HTML widgets.
 
 Plain functions of plain values, so each text is tested without a browser and
-a change of wording has one place. The per-joint bars and the verdict lines
-of the inspector come from :mod:`ftws.inspector` (``projection_bars_html``,
-``verdict_markdown``).
+a change of wording has one place: the main panel's, the tolerance map's, the
+design studies' and the inspector's. The inspector's verdict lines and
+per-joint projection bars (HTML) are :mod:`ftws.gui.inspector_texts`.
 """
 
 from __future__ import annotations
@@ -13,17 +13,42 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..names import FAILURE_TOLERANT, JOINTS, POST_FAILURE, PRE_FAILURE, REGION_NAMES
+from ..names import (
+    FAILURE_TOLERANT,
+    JOINTS,
+    POST_FAILURE,
+    PRE_FAILURE,
+    REGION_NAMES,
+)
 from ..workspace import Workspace
 from .parameters import parameter, parameter_value
-from .style import CANDIDATES_LAYER, LAYER_NAMES, layer_styles
+from .style import (
+    CANDIDATES_LAYER,
+    LAYER_NAMES,
+    layer_styles,
+)
+from .tolerance_map import probability_error
 
 if TYPE_CHECKING:
+    from ..atlas import Atlas, AtlasCell
     from ..design import OptimizeResult
+    from .atlas import LoadedAtlas
     from .design import Design
     from .studies import AreaCurve
+    from .tolerance_map import PointSurvival, ToleranceLayer
 
 __all__ = [
+    "atlas_cell_rejected",
+    "atlas_cell_loaded",
+    "atlas_cell",
+    "atlas_load_failed",
+    "atlas_loaded",
+    "ATLAS_PROMPT",
+    "tolerance_readout",
+    "tolerance_legend",
+    "survival_markdown",
+    "geojson_failed",
+    "TOLERANCE_OFF",
     "CANCELLING",
     "CUBE_LEGEND",
     "FOLLOW",
@@ -32,6 +57,7 @@ __all__ = [
     "NOTHING_TO_EXPORT",
     "NO_JOINT",
     "NO_WHAT_IF",
+    "OPTIMISE_OBJECTIVES",
     "OPTIMISE_STARTING",
     "POINT_PROMPT",
     "READOUT_PENDING",
@@ -265,6 +291,11 @@ STUDIES_PROMPT = "Drag a slider to plot WF's area against it."
 OPTIMISE_STARTING = "Optimising: starting the search process…"
 #: The job line after Cancel.
 CANCELLING = "Cancelling…"
+#: The Optimise objective dropdown: its entries and the objective each names.
+OPTIMISE_OBJECTIVES: dict[str, str] = {
+    "WF area": "WF",
+    "Expected area after a failure (p of the tolerance map)": "expected",
+}
 #: Changes of WF's number of pieces the curve's summary lists.
 _MAX_TRANSITIONS = 4
 
@@ -303,7 +334,7 @@ def curve_summary(curve: AreaCurve, design: Design, area: float, pieces: int) ->
     **A3 = 90.0°**: WF 4.9000 in 2 pieces
     Peak so far 5.2900 at 100.0° (1 piece) · 2 → 1 pieces between 90.0° and 100.0°
     """
-    unit = "" if parameter(curve.vary).is_link else "°"
+    unit = "" if parameter(curve.vary).kind == "L" else "°"
     value = parameter_value(design, curve.vary)
     name = curve.vary.replace(".lo", " lo").replace(".hi", " hi")
     head = f"**{name} = {value:.1f}{unit}**: WF {area:.4f} in {_pieces(pieces)}"
@@ -365,15 +396,22 @@ def optimise_invalid(error: object) -> str:
     return f"⚠ **Optimise:** {error}"
 
 
-def optimise_progress(fraction: float, best: float, elapsed_s: float) -> str:
-    """The job line while the optimiser runs.
+def _objective_name(objective: str) -> str:
+    return "expected area" if objective == "expected" else objective
+
+
+def optimise_progress(fraction: float, best: float, elapsed_s: float, objective: str = "WF") -> str:
+    """The job line while the optimiser runs (``best``: the objective's best score so far).
 
     Examples
     --------
     >>> optimise_progress(0.5, 3.14159, 12.3)
     'Optimising: 50 % · best WF so far 3.1416 · 12 s'
+    >>> optimise_progress(0.5, 3.14159, 12.3, "expected")
+    'Optimising: 50 % · best expected area so far 3.1416 · 12 s'
     """
-    return f"Optimising: {100 * fraction:.0f} % · best WF so far {best:.4f} · {elapsed_s:.0f} s"
+    name = _objective_name(objective)
+    return f"Optimising: {100 * fraction:.0f} % · best {name} so far {best:.4f} · {elapsed_s:.0f} s"
 
 
 def _limits(artificial: Sequence[Sequence[float]]) -> str:
@@ -390,6 +428,8 @@ def optimum_summary(result: OptimizeResult, start_links: Sequence[float]) -> str
         The links the search started from; new ones are listed.
     """
     head = f"WF {result.area:.4f} in {_pieces(result.components)} with {_limits(result.artificial)}"
+    if result.objective != "WF":
+        head = f"{_objective_name(result.objective)} {result.score:.4f}, {head}"
     if tuple(result.links) != tuple(start_links):
         head += ", L = " + ", ".join(f"{v:.3f}" for v in result.links)
     return head
@@ -423,6 +463,225 @@ def optimum_applied(summary: str) -> str:
     'Optimum applied: WF 5.2900 in 1 piece.'
     """
     return f"Optimum applied: {summary}."
+
+
+# -- the tolerance map ------------------------------------------------------------------
+
+#: The map readout while the map is switched off.
+TOLERANCE_OFF = ""
+
+
+def _survived(k: int, n: int) -> str:
+    if n == 0:
+        return "no joint may fail"
+    return f"survives {k} of {n} failure{'s' * (n != 1)}"
+
+
+def tolerance_legend(colors: Sequence[str]) -> str:
+    """The tolerance map's legend: a swatch per number of failures survived, most first.
+
+    Parameters
+    ----------
+    colors : sequence of str
+        ``"#RRGGBB"`` for 0, 1, ... ``|F|`` failures survived
+        (:func:`ftws.palette.tolerance_colors`).
+
+    Examples
+    --------
+    >>> print(tolerance_legend(["#000000", "#ffffff"]).splitlines()[0].rstrip())
+    <span style="color:#ffffff;font-size:1.25em">■</span> survives 1 of 1 failure (WF)
+    """
+    n = len(colors) - 1
+    rows = []
+    for k in range(n, -1, -1):
+        note = " (WF)" if k == n else " (lost after any failure)" if k == 0 else ""
+        rows.append(f"{_swatch(colors[k])} {_survived(k, n)}{note}")
+    rows.append("Cells of W0 by the failures of F their points survive; edges between cells.")
+    return "  \n".join(rows)
+
+
+def _joints(joints: Sequence[int] | frozenset[int]) -> str:
+    return "{" + ", ".join(str(j) for j in sorted(joints)) + "}"
+
+
+def tolerance_readout(layer: ToleranceLayer, failure_probability: Sequence[float]) -> str:
+    """The tolerance map's table (per non-empty cell: survived set, area, pieces), expected area.
+
+    Parameters
+    ----------
+    layer : ToleranceLayer
+    failure_probability : sequence of 3 float
+        As typed; bad values give the core's message instead of the expected area.
+
+    Examples
+    --------
+    >>> from ftws import compute
+    >>> from ftws.gui.tolerance_map import tolerance_layer
+    >>> layer = tolerance_layer(compute((1, 2, 1), [(-11, 11), (-100, 100), (-150, 150)]))
+    >>> text = tolerance_readout(layer, (0.1, 0.1, 0.1))
+    >>> text.splitlines()[2].split("|")[2:4]
+    [' {1, 2, 3} ', ' 1.788 ']
+    >>> tolerance_readout(layer, (0.1, -1, 0.1)).splitlines()[-1]
+    '⚠ **Expected area:** failure_probability[1] (joint 2) must be >= 0, got -1.0'
+    """
+    tm = layer.tolerance_map
+    n = len(tm.failures)
+    lines = ["| | survives | area | pieces |", "|:--|:--|--:|--:|"]
+    for cell in tm.ordered_cells():
+        if cell.area <= 0.0 and cell.geometry.is_empty:
+            continue
+        swatch = _swatch(layer.colors[len(cell.survives)])
+        lines.append(f"| {swatch} | {_joints(cell.survives)} | {cell.area:.3f} | {cell.pieces} |")
+    lines.append("")
+    error = probability_error(tm.failures, failure_probability)
+    if error:
+        lines.append(f"⚠ **Expected area:** {error}")
+        return "\n".join(lines)
+    p = ", ".join(f"{float(v):g}" for v in failure_probability)
+    expected = tm.expected_area(failure_probability)
+    share = 100.0 * expected / tm.total_area if tm.total_area > 0 else 0.0
+    lines.append(
+        f"**Expected area after one failure: {expected:.3f}** ({share:.1f} % of W0; "
+        f"p = {p}, {n} joint{'s' * (n != 1)} in F)"
+    )
+    return "\n".join(lines)
+
+
+def survival_markdown(survival: PointSurvival) -> str:
+    """The readout's line on a clicked point's surviving set and survival probability.
+
+    Examples
+    --------
+    >>> from ftws.gui.tolerance_map import PointSurvival
+    >>> survival_markdown(PointSurvival(True, frozenset({1, 3}), 3, 0.6667))
+    'Survives the failure of joints {1, 3} (2 of 3) · survival probability 0.667'
+    >>> survival_markdown(PointSurvival(False, frozenset(), 3, 0.0))
+    'Not in W0: unreachable before any failure · survival probability 0'
+    """
+    if not survival.in_w0:
+        head = "Not in W0: unreachable before any failure"
+    elif not survival.survives:
+        head = f"Survives no failure of F (0 of {survival.n_failures})"
+    else:
+        k, n = len(survival.survives), survival.n_failures
+        head = f"Survives the failure of joints {_joints(survival.survives)} ({k} of {n})"
+    if survival.probability is None:
+        return f"{head} · survival probability: ⚠ {survival.error}"
+    return f"{head} · survival probability {survival.probability:.3g}"
+
+
+def geojson_failed(error: object) -> str:
+    """The status when the GeoJSON export cannot be written.
+
+    Examples
+    --------
+    >>> geojson_failed("failures is empty")
+    '⚠ **GeoJSON not exported:** failures is empty'
+    """
+    return f"⚠ **GeoJSON not exported:** {error}"
+
+
+# -- the design atlas (in Design studies) ------------------------------------------------
+
+#: The atlas folder before a file is loaded.
+ATLAS_PROMPT = (
+    "Load an atlas file (`ftws atlas --out FILE`, or `ftws.atlas(..., out=FILE)`) to see "
+    "its heat map; choose a cell by its ratios to load its design."
+)
+
+
+def _ratios(cell: AtlasCell) -> str:
+    return f"l2/l1 = {cell.l2_ratio:.4g}, l3/l1 = {cell.l3_ratio:.4g}"
+
+
+def atlas_loaded(loaded: LoadedAtlas) -> str:
+    """What an atlas file holds: its grid, the cells done and failed, and its best cell.
+
+    Examples
+    --------
+    >>> from ftws import Atlas
+    >>> from ftws.gui.atlas import LoadedAtlas
+    >>> a = Atlas.from_json('{"ftws_atlas": 1, "total_length": 3, "l2_ratio": [1, 2, 2],'
+    ...     ' "l3_ratio": [1, 1, 1], "cells": []}')
+    >>> atlas_loaded(LoadedAtlas(a, "a.jsonl"))
+    '**a.jsonl**: 2 × 1 cells (0 finished, 0 failed), l1 + l2 + l3 = 3, F = {1, 2, 3}; no successful cell yet.'
+    """  # noqa: E501
+    atlas = loaded.atlas
+    n2, n3 = atlas.shape
+    head = (
+        f"**{loaded.name}**: {n2} × {n3} cells ({len(atlas.cells)} finished, "
+        f"{len(atlas.failed)} failed), l1 + l2 + l3 = {atlas.total_length:g}, "
+        f"F = {{{', '.join(map(str, atlas.failures))}}}"
+    )
+    best = atlas.best()
+    tail = (
+        "no successful cell yet."
+        if best is None
+        else f"best {atlas.objective} {best.area:.4f} at {_ratios(best)}."
+    )
+    text = f"{head}; {tail}"
+    return f"{text}  \n⚠ {loaded.note}" if loaded.note else text
+
+
+def atlas_load_failed(error: object) -> str:
+    """The atlas folder's text when a file could not be read (the message names the file).
+
+    Examples
+    --------
+    >>> atlas_load_failed("a.json: not an ftws atlas")
+    '⚠ **Could not load the atlas:** a.json: not an ftws atlas'
+    """
+    return f"⚠ **Could not load the atlas:** {error}"
+
+
+def atlas_cell(atlas: Atlas, index: tuple[int, int], cell: AtlasCell | None) -> str:
+    """The chosen cell: its ratios, links, best limits, area and search, or why it has no design.
+
+    Examples
+    --------
+    >>> from ftws import Atlas
+    >>> a = Atlas.from_json('{"ftws_atlas": 1, "total_length": 3, "l2_ratio": [1, 2, 2],'
+    ...     ' "l3_ratio": [1, 1, 1], "cells": []}')
+    >>> atlas_cell(a, (1, 0), None)
+    'Cell l2/l1 = 2, l3/l1 = 1 is not computed yet.'
+    """
+    if cell is None:
+        r2, r3 = atlas.l2_values[index[0]], atlas.l3_values[index[1]]
+        return f"Cell l2/l1 = {r2:.4g}, l3/l1 = {r3:.4g} is not computed yet."
+    if cell.artificial is None:
+        return f"⚠ Cell {_ratios(cell)} failed: {cell.error}"
+    links = ", ".join(f"{v:.4g}" for v in cell.links)
+    search = "success" if cell.success else "no acceptable design found"
+    return (
+        f"**Cell {_ratios(cell)}**: L = ({links}), {_limits(cell.artificial)}  \n"
+        f"{atlas.objective} {cell.area:.4f} in {_pieces(cell.pieces)} "
+        f"(search: {search}, {cell.evaluations} designs, {cell.seconds:.1f} s)"
+    )
+
+
+def atlas_cell_loaded(cell: AtlasCell, note: str = "") -> str:
+    """The status note when a cell's design moves into the sliders.
+
+    Examples
+    --------
+    >>> from ftws.atlas import AtlasCell
+    >>> cell = AtlasCell((0, 0), 1.0, 1.5, (0.86, 0.86, 1.29), ((-9, 9),) * 3, 2.5, 1, True,
+    ...                  10, 1.0, 0)
+    >>> atlas_cell_loaded(cell)
+    'Atlas cell l2/l1 = 1, l3/l1 = 1.5 loaded (its WF area: 2.5000).'
+    """
+    return f"Atlas cell {_ratios(cell)} loaded (its WF area: {cell.area:.4f}). {note}".strip()
+
+
+def atlas_cell_rejected(error: object) -> str:
+    """The atlas folder's text when a cell's design does not fit the GUI's controls.
+
+    Examples
+    --------
+    >>> atlas_cell_rejected("physical[2] (joint 3) must satisfy ...")
+    '⚠ **Cannot load this cell:** physical[2] (joint 3) must satisfy ...'
+    """
+    return f"⚠ **Cannot load this cell:** {error}"
 
 
 # -- the inspector ---------------------------------------------------------------------

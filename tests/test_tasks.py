@@ -109,6 +109,16 @@ def test_reasons_are_capped(annulus: ftws.Workspace, monkeypatch: pytest.MonkeyP
     assert "... and 5 more points outside WF" in report.describe()
 
 
+def test_max_explained_caps_the_reasons_per_call(annulus: ftws.Workspace) -> None:
+    task = Task(points=np.zeros((8, 2)))  # the base: outside WF
+    report = check_task(annulus, task, max_explained=2)
+    assert [r.index for r in report.reasons] == [0, 1] and report.unexplained == 6
+    assert check_task(annulus, task, max_explained=0).reasons == ()
+    for bad in (-1, 1.5, True):
+        with pytest.raises(ValueError, match="max_explained must be a non-negative integer"):
+            check_task(annulus, task, max_explained=bad)  # type: ignore[arg-type]
+
+
 # -- paths ---------------------------------------------------------------------------
 
 

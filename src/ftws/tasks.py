@@ -648,7 +648,9 @@ def _empty_like(kind: str) -> shapely.Geometry:
     return shapely.MultiPolygon()
 
 
-def check_task(ws: Workspace, task: Task, *, after_failure: bool = True) -> TaskReport:
+def check_task(
+    ws: Workspace, task: Task, *, after_failure: bool = True, max_explained: int | None = None
+) -> TaskReport:
     """Check a task against a design's failure-tolerant workspace WF.
 
     Parameters
@@ -660,6 +662,10 @@ def check_task(ws: Workspace, task: Task, *, after_failure: bool = True) -> Task
         For a path, also decide whether the healthy joints can follow it
         after each joint of the failure set locks (exact; see
         :func:`ftws.taskpaths.path_after_failure`).
+    max_explained : int, optional
+        At most this many points outside WF get a reason (each costs a few
+        milliseconds); default :data:`MAX_EXPLAINED`. The GUI, which shows
+        only a few, asks for fewer to keep the check live.
 
     Returns
     -------
@@ -669,6 +675,8 @@ def check_task(ws: Workspace, task: Task, *, after_failure: bool = True) -> Task
     ------
     TypeError
         When ``task`` is not a :class:`Task`.
+    ValueError
+        When ``max_explained`` is not a non-negative integer.
 
     Examples
     --------
@@ -687,6 +695,9 @@ def check_task(ws: Workspace, task: Task, *, after_failure: bool = True) -> Task
             "check_task takes a Task (ftws.Task(points=...), path=... or area=...), "
             f"got {type(task).__name__}"
         )
+    limit = MAX_EXPLAINED if max_explained is None else max_explained
+    if isinstance(limit, bool) or not isinstance(limit, int) or limit < 0:
+        raise ValueError(f"max_explained must be a non-negative integer, got {max_explained!r}")
     chord = float(ws.max_error)
     verts = task.vertices
     member = _memberships(ws, verts)
@@ -747,7 +758,7 @@ def check_task(ws: Workspace, task: Task, *, after_failure: bool = True) -> Task
             index=index,
             verdicts=MappingProxyType(ws.explain((float(xy[0]), float(xy[1])))),
         )
-        for index, xy in explain_points[:MAX_EXPLAINED]
+        for index, xy in explain_points[:limit]
     )
     verdicts: tuple[PathVerdict, ...] = ()
     if task.kind == "path" and after_failure:
@@ -763,6 +774,6 @@ def check_task(ws: Workspace, task: Task, *, after_failure: bool = True) -> Task
         coverage=coverage,
         chord_error=chord,
         reasons=reasons,
-        unexplained=max(0, len(explain_points) - MAX_EXPLAINED),
+        unexplained=max(0, len(explain_points) - limit),
         after_failure=verdicts,
     )

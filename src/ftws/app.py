@@ -31,6 +31,7 @@ import viser
 from .app_inspector import InspectorPanel
 from .app_scene import SceneWriter
 from .app_studies import StudiesPanel
+from .app_task import TaskPanel
 from .export import figure_bytes
 from .gui import texts
 from .gui.constants import (
@@ -93,6 +94,10 @@ class Session:
         self.layer_cache = LayerCache()
         self._fitted_reach = design.reach  # the server's initial camera fits it
         self._subscribers: list[Callable[[Frame], None]] = []
+        # A panel's handler that takes the plane's clicks (task mode), and its status note.
+        self._click_handler: Callable[[tuple[float, float]], None] | None = None
+        self._click_mode = ""
+        self._status_text = texts.STARTING
         self.worker: LatestWorker[UpdateRequest, Frame] = LatestWorker(
             self._build_frame,
             self._publish,
@@ -153,6 +158,15 @@ class Session:
     def fit_camera(self) -> None:
         """Look straight down at the plane, the current design's whole reach in view."""
         self._fit_view(self.design.reach)
+
+    def set_click_handler(
+        self, handler: Callable[[tuple[float, float]], None] | None, mode: str = ""
+    ) -> None:
+        """Send the plane's clicks to ``handler`` instead of the inspector (``None``: back)."""
+        with self._state_lock:
+            self._click_handler = handler
+            self._click_mode = mode if handler is not None else ""
+            self._set_status(self._status_text)
 
     # -- GUI construction (generated from data) ----------------------------------
     def _build_gui(self) -> None:
@@ -254,6 +268,8 @@ class Session:
         self.studies = StudiesPanel(self)
         #: Arm pose, point inspector (joint-space cube) and failure what-if.
         self.inspector = InspectorPanel(self)
+        #: The task folder: points, a path or an area checked against every frame.
+        self.task = TaskPanel(self)
 
     def _guarded(self, handler: Callable[..., None], key: object) -> Callable[[Any], None]:
         """Wrap a per-control handler: ignore programmatic updates, stamp the arrival."""
@@ -393,7 +409,14 @@ class Session:
         self.click(hit)
 
     def click(self, point: tuple[float, float]) -> None:
-        """Test and inspect ``point`` of the plane (what a click there does)."""
+        """Test and inspect ``point`` of the plane (what a click there does).
+
+        In a panel's click mode (:meth:`set_click_handler`) the point goes to that panel.
+        """
+        handler = self._click_handler
+        if handler is not None:
+            handler((float(point[0]), float(point[1])))
+            return
         with self._state_lock:
             self.point = (float(point[0]), float(point[1]))
             frame = self.frame
@@ -437,7 +460,9 @@ class Session:
         self._set_status(texts.invalid_design(message))
 
     def _set_status(self, text: str) -> None:
-        self.gui_status.content = texts.status_markdown(text)
+        self._status_text = text
+        mode = f"  \n{self._click_mode}" if self._click_mode else ""
+        self.gui_status.content = texts.status_markdown(text) + mode
 
     def _set_busy(self, busy: bool) -> None:
         self.gui_busy.visible = busy
@@ -465,6 +490,7 @@ class Session:
 
     def close(self) -> None:
         """Stop the worker thread and any design-study job."""
+        self.task.close()
         self.studies.close()
         self.inspector.close()
         self.worker.close()

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from .names import REGION_NAMES
 
-__all__ = ["CANDIDATE_COLOR", "REGION_COLORS", "REGION_LABELS", "WF_COLOR"]
+__all__ = ["CANDIDATE_COLOR", "REGION_COLORS", "REGION_LABELS", "TASK_COLORS", "WF_COLOR"]
 
 #: Fill and line colour of each region.
 REGION_COLORS: dict[str, str] = {
@@ -30,6 +30,17 @@ REGION_LABELS: dict[str, str] = {
     "W2": "W2 (joint 2 fails)",
     "W3": "W3 (joint 3 fails)",
     "WF": "WF (failure-tolerant)",
+}
+
+#: A task drawn over the regions (``ftws.Task``): its parts inside WF (sky blue,
+#: clear on WF's vermillion), outside WF (black, clear on the pale regions and
+#: white), the stretches of a path that break after a failure (yellow, drawn
+#: over a black outline), and a task not checked yet (grey).
+TASK_COLORS: dict[str, str] = {
+    "inside": "#56B4E9",
+    "outside": "#000000",
+    "break": "#F0E442",
+    "draft": "#777777",
 }
 
 assert tuple(REGION_COLORS) == REGION_NAMES == tuple(REGION_LABELS)

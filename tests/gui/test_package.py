@@ -12,7 +12,12 @@ import pytest
 SRC = Path(__file__).resolve().parents[2] / "src" / "ftws"
 GUI_PACKAGE = sorted((SRC / "gui").glob("*.py"))
 VISER_SIDE = sorted(SRC.glob("app*.py"))
-PANELS = [SRC / "app_studies.py", SRC / "app_inspector.py", SRC / "app_scene.py"]
+PANELS = [
+    SRC / "app_studies.py",
+    SRC / "app_inspector.py",
+    SRC / "app_scene.py",
+    SRC / "app_task.py",
+]
 
 
 def _imports(path: Path) -> list[tuple[str, list[str]]]:

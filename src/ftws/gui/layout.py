@@ -41,6 +41,8 @@ __all__ = [
     "LOCKED_JOINT_Z",
     "MARKER_Z",
     "REFIT_RATIO",
+    "TASK_STEP",
+    "TASK_Z",
     "TICK_OFFSET",
     "VIEWS",
     "camera_height",
@@ -89,6 +91,11 @@ JOINT_RIM_LIFT = 1.1
 JOINT_LIFT = 1.2
 #: The clicked point's cross.
 MARKER_Z = 0.01
+#: A task drawn over the regions: its fills at TASK_Z, then its lines, a path's breaking
+#: stretches and its points TASK_STEP above each other (over WF and the candidate arcs,
+#: under the arm).
+TASK_Z = 0.0071
+TASK_STEP = 0.0003
 #: The what-if's locked joint.
 LOCKED_JOINT_Z = 0.0115
 #: The end-effector handle: height and size.

@@ -82,3 +82,13 @@ class SessionInterface(Protocol):
 
     def fit_camera(self) -> None:
         """Look straight down at the plane, the current design's whole reach in view."""
+
+    def set_click_handler(
+        self, handler: Callable[[tuple[float, float]], None] | None, mode: str = ""
+    ) -> None:
+        """Take the plane's clicks: ``handler(point)`` instead of the point inspector.
+
+        While a handler is set, a click on the plane calls it with the world
+        point ``(x, y)`` (viser's thread pool, not under the lock) and the
+        status line shows ``mode``; ``None`` gives the clicks back to the inspector.
+        """

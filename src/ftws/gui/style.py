@@ -13,7 +13,7 @@ import math
 from dataclasses import dataclass
 
 from ..names import FAILURE_TOLERANT, PRE_FAILURE, REGION_NAMES
-from ..palette import CANDIDATE_COLOR, REGION_COLORS, WF_COLOR
+from ..palette import CANDIDATE_COLOR, REGION_COLORS, TASK_COLORS, WF_COLOR
 
 __all__ = [
     "AMBIENT_INTENSITY",
@@ -52,6 +52,15 @@ __all__ = [
     "PIECES_COLOR",
     "POSE_RGB",
     "POST_RGB",
+    "TASK_BREAK_OUTLINE_PX",
+    "TASK_BREAK_PX",
+    "TASK_BREAK_RGB",
+    "TASK_DRAFT_RGB",
+    "TASK_FILL_OPACITY",
+    "TASK_INSIDE_RGB",
+    "TASK_LINE_PX",
+    "TASK_OUTSIDE_RGB",
+    "TASK_POINT_SIZE",
     "TICK_LABEL_SCALE",
     "WF_COLOR",
     "hex_to_rgb",
@@ -151,6 +160,24 @@ CUBE_POSE_SIZE = 0.045
 CUBE_POST_SIZE = 0.05
 #: Scale of the cube's labels.
 CUBE_LABEL_SCALE = 0.9
+
+# -- a task drawn over the regions (ftws.app_task) ---------------------------------------
+
+#: Colours of the task's parts inside and outside WF, of a path's breaking
+#: stretches, and of a task not checked yet (from ``ftws.palette.TASK_COLORS``).
+TASK_INSIDE_RGB: RGB = hex_to_rgb(TASK_COLORS["inside"])
+TASK_OUTSIDE_RGB: RGB = hex_to_rgb(TASK_COLORS["outside"])
+TASK_BREAK_RGB: RGB = hex_to_rgb(TASK_COLORS["break"])
+TASK_DRAFT_RGB: RGB = hex_to_rgb(TASK_COLORS["draft"])
+#: A path's (or an area's outline) thickness, a breaking stretch's, and the
+#: black outline under a breaking stretch (pixels).
+TASK_LINE_PX = 4.0
+TASK_BREAK_PX = 6.0
+TASK_BREAK_OUTLINE_PX = 10.0
+#: Diameter of a task point (and of a path's or area's vertex), in reaches.
+TASK_POINT_SIZE = 0.022
+#: Opacity of an area's fills (inside and outside WF).
+TASK_FILL_OPACITY = 0.45
 
 # -- the design-studies plot -----------------------------------------------------------
 

@@ -20,6 +20,7 @@ from .style import CANDIDATES_LAYER, LAYER_NAMES, layer_styles
 
 if TYPE_CHECKING:
     from ..design import OptimizeResult
+    from ..tasks import TaskReport
     from .design import Design
     from .studies import AreaCurve
 
@@ -37,6 +38,10 @@ __all__ = [
     "READOUT_PENDING",
     "STARTING",
     "STUDIES_PROMPT",
+    "TASK_CHECKING",
+    "TASK_MODE",
+    "TASK_NOT_OK",
+    "TASK_OK",
     "curve_summary",
     "inspect_failed",
     "invalid_design",
@@ -61,6 +66,13 @@ __all__ = [
     "status_markdown",
     "sweep_ended",
     "sweep_started",
+    "task_failed",
+    "task_invalid",
+    "task_load_failed",
+    "task_loaded",
+    "task_missing",
+    "task_prompt",
+    "task_readout",
     "verdict_heading",
 ]
 
@@ -512,3 +524,159 @@ def joint_from_label(label: str) -> int | None:
         valid = ", ".join([*_JOINT_LABELS, NO_JOINT])
         raise ValueError(f"joint label must be one of {valid}, got {label!r}")
     return _JOINT_LABELS[label]
+
+
+# -- the task folder (ftws.app_task, ftws.gui.task) -----------------------------------
+
+#: The readout while a task's check is computing.
+TASK_CHECKING = "Checking the task…"
+#: The status line's mode note while clicks add task points.
+TASK_MODE = (
+    "✎ **Task mode:** a click on the plane adds a task point "
+    "(untick *Add points by clicking* to inspect points again)."
+)
+#: The readout's head for a task that passes / fails.
+TASK_OK = "✓ **Task ok:** failure tolerant"
+TASK_NOT_OK = "✗ **Task not ok**"
+_TASK_NOUNS = {"points": "point", "path": "vertex", "area": "vertex"}
+
+
+def _task_count(kind: str, n: int) -> str:
+    noun = _TASK_NOUNS[kind]
+    if n == 1:
+        return f"1 {noun}"
+    return f"{n} {'vertices' if noun == 'vertex' else noun + 's'}"
+
+
+def task_prompt(kind: str) -> str:
+    """The task readout before any vertex.
+
+    Examples
+    --------
+    >>> task_prompt("path")[:24]
+    'No task yet. Choose path'
+    """
+    return (
+        f"No task yet. Choose {kind} (or another kind), tick *Add points by clicking* and "
+        "click the plane, or load a CSV / GeoJSON file."
+    )
+
+
+def task_missing(kind: str, missing: int) -> str:
+    """The task readout while a path or an area has too few vertices to check.
+
+    Examples
+    --------
+    >>> task_missing("area", 2)
+    'An area needs at least 3 vertices: click 2 more.'
+    """
+    needs = {"points": "A points task needs at least 1 point", "path": "A path needs at least 2"}
+    head = needs.get(kind, "An area needs at least 3")
+    if kind != "points":
+        head += " vertices"
+    return f"{head}: click {missing} more."
+
+
+def task_invalid(message: str) -> str:
+    """The task readout for a draft the core refuses (a self-crossing polygon ...).
+
+    Examples
+    --------
+    >>> task_invalid("Task.area must be a simple polygon")
+    '⚠ **Not a valid task:** Task.area must be a simple polygon'
+    """
+    return f"⚠ **Not a valid task:** {message}"
+
+
+def task_loaded(filename: str, kind: str, vertices: int) -> str:
+    """The task folder's note after a file was loaded.
+
+    Examples
+    --------
+    >>> task_loaded("route.csv", "path", 4)
+    'Loaded route.csv: path, 4 vertices.'
+    """
+    return f"Loaded {filename}: {kind}, {_task_count(kind, vertices)}."
+
+
+def task_load_failed(filename: str, error: object) -> str:
+    """The task folder's note for a task file that could not be read.
+
+    Examples
+    --------
+    >>> task_load_failed("x.csv", "x.csv line 3: expected two numbers x,y, got 'a'")
+    "⚠ **Could not load x.csv:** x.csv line 3: expected two numbers x,y, got 'a'"
+    """
+    return f"⚠ **Could not load {filename}:** {error}"
+
+
+def task_failed(action: str, error: object) -> str:
+    """The task folder's note when an edit, a save or the check failed.
+
+    Examples
+    --------
+    >>> task_failed("Save", "nothing to save")
+    '⚠ **Save:** nothing to save'
+    """
+    return f"⚠ **{action}:** {error}"
+
+
+def _margin(report: TaskReport) -> str:
+    if not np.isfinite(report.margin):
+        return "margin −∞ (WF is empty)"
+    return f"margin {report.margin:+.4f} (± {report.margin_error:.1g})"
+
+
+def task_readout(report: TaskReport) -> str:
+    """The task's check: ok or not, margin, coverage, what is outside WF, breaks, reasons.
+
+    Examples
+    --------
+    >>> import ftws
+    >>> ws = ftws.compute((1, 2, 1), [(-11, 11), (-100, 100), (-150, 150)])
+    >>> text = task_readout(ws.check_task(ftws.Task(points=[(0.0, 2.1), (3.7, 1.3)])))
+    >>> text.splitlines()[0].rstrip()
+    '✗ **Task not ok**: 1 of 2 points outside WF'
+    """
+    task = report.task
+    n = len(task.vertices)
+    out = len(report.outside_indices[FAILURE_TOLERANT])
+    part = report.outside_parts[FAILURE_TOLERANT]
+    breaks = [b for v in report.after_failure for b in v.breaks]
+    if report.ok:
+        head = TASK_OK
+    else:
+        why = []
+        if not report.inside:
+            if out:
+                why.append(f"{out} of {_task_count(task.kind, n)} outside WF")
+            if task.kind == "path" and part.length > 0:
+                why.append(f"{part.length:.3g} of its length outside WF")
+            elif task.kind == "area" and part.area > 0:
+                why.append(f"area {part.area:.3g} outside WF")
+        if breaks:
+            joints = sorted({b.joint for b in breaks})
+            why.append("breaks after joint " + ", ".join(map(str, joints)) + " locks")
+        head = f"{TASK_NOT_OK}: " + "; ".join(why)
+    shape = f"{task.kind}, {_task_count(task.kind, n)}"
+    if task.kind == "path":
+        shape += f", length {task.length:.3g}"
+    lines = [head, f"{shape} · {_margin(report)}"]
+    if report.coverage is not None:
+        lines.append(f"coverage {100 * report.coverage:.1f} % of the area inside WF")
+    for verdict in report.after_failure:
+        if verdict.ok:
+            lines.append(f"✓ joint {verdict.joint} locks: the path can still be followed")
+        for b in verdict.breaks:
+            lo, hi = (np.degrees(a) for a in b.lock_range)
+            lines.append(
+                f"✗ joint {verdict.joint} locks in ({lo:.1f}°, {hi:.1f}°): at "
+                f"{np.degrees(b.lock_angle):.1f}° the arm follows the path only to "
+                f"s = {b.s:.3g} of {verdict.length:.3g}, at ({b.point[0]:.3f}, "
+                f"{b.point[1]:.3f}): {b.cause}"
+            )
+    for r in report.reasons:
+        lines.append(f"({r.point[0]:.3f}, {r.point[1]:.3f}): {r.reason}")
+    if report.unexplained:
+        lines.append(f"… and {report.unexplained} more outside WF")
+    return "  \n".join(lines)

@@ -1,0 +1,340 @@
+"""The GUI's Task folder: points, a path or an area, checked live against WF and drawn.
+
+A panel of :class:`ftws.app.Session`, used through
+:class:`ftws.gui.session.SessionInterface` only. The user builds a task by
+clicking the plane in task mode (**Add points by clicking**: the session
+sends its clicks here instead of to the inspector, and its status line says
+so), with **Undo** and **Clear**, switches it between points, a path and an
+area, and loads or saves it as CSV or GeoJSON. After every frame the task is
+checked against that frame's workspace on the panel's own coalescing worker
+(:func:`ftws.gui.task.check_draft`, so a slow check never holds up the
+regions), then drawn over the regions (inside WF in one colour, outside in
+another, a path's stretches that break after a failure marked) with the
+check's readout (ok, margin, coverage).
+
+The pure logic is :mod:`ftws.gui.task`; this module reads handles, calls it,
+and writes handles and scene nodes.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from .gui import style, texts
+from .gui.frame import Frame
+from .gui.layout import TASK_STEP, TASK_Z
+from .gui.session import SessionInterface
+from .gui.task import (
+    TaskCheckRequest,
+    TaskDraft,
+    TaskHistory,
+    TaskView,
+    check_draft,
+    task_file,
+    task_from_upload,
+)
+from .gui.worker import LatestWorker
+from .taskfiles import FILE_TYPES, TASK_KINDS
+
+__all__ = ["TaskPanel"]
+
+#: Scene nodes of the task. Lines: name -> (colour, thickness in pixels, height step);
+#: points: name -> (colour, size in TASK_POINT_SIZE, height step); fills: name -> colour.
+_LINES = {
+    "/task/lines_in": (style.TASK_INSIDE_RGB, style.TASK_LINE_PX, 1),
+    "/task/lines_out": (style.TASK_OUTSIDE_RGB, style.TASK_LINE_PX, 1),
+    "/task/draft_lines": (style.TASK_DRAFT_RGB, style.TASK_LINE_PX, 1),
+    "/task/breaks_outline": (style.TASK_OUTSIDE_RGB, style.TASK_BREAK_OUTLINE_PX, 2),
+    "/task/breaks": (style.TASK_BREAK_RGB, style.TASK_BREAK_PX, 3),
+}
+_POINTS = {
+    "/task/points_in": (style.TASK_INSIDE_RGB, 1.0, 4),
+    "/task/points_out": (style.TASK_OUTSIDE_RGB, 1.0, 4),
+    "/task/draft_points": (style.TASK_DRAFT_RGB, 1.0, 4),
+    "/task/break_points": (style.TASK_BREAK_RGB, 1.4, 5),
+}
+_FILLS = {
+    "/task/fill_in": style.TASK_INSIDE_RGB,
+    "/task/fill_out": style.TASK_OUTSIDE_RGB,
+}
+
+
+class TaskPanel:
+    """One session's task: its draft and undo history, the live check, the drawing, the files.
+
+    Parameters
+    ----------
+    session : SessionInterface
+        The owner: its GUI, scene, lock, frames and click routing are used.
+    """
+
+    def __init__(self, session: SessionInterface) -> None:
+        self.session = session
+        #: The task being edited and the drafts before each edit.
+        self.history = TaskHistory()
+        #: The last view drawn (``None`` before the first).
+        self.view: TaskView | None = None
+        #: The scene nodes this panel made, by name.
+        self.nodes: dict[str, Any] = {}
+        self._sent: dict[str, tuple[np.ndarray, float]] = {}
+        self._closed = False
+        self.worker: LatestWorker[TaskCheckRequest, TaskView] = LatestWorker(
+            check_draft,
+            self._publish,
+            on_error=self._on_error,
+            on_busy=self._on_busy,
+            name=f"ftws-task-{session.name}",
+        )
+        self._build()
+        session.subscribe(self.on_frame)
+
+    # -- controls ----------------------------------------------------------------------
+    def _build(self) -> None:
+        gui = self.session.gui
+        with gui.add_folder("Task"):
+            self.gui_mode = gui.add_checkbox(
+                "Add points by clicking",
+                False,
+                hint="Task mode: a click on the plane adds a task point instead of inspecting it",
+            )
+            self.gui_mode.on_update(self._on_mode)
+            self.gui_kind = gui.add_dropdown(
+                "Task kind",
+                TASK_KINDS,
+                initial_value=self.history.current.kind,
+                hint="Points, a path (the vertices in order) or an area (a polygon)",
+            )
+            self.gui_kind.on_update(self._on_kind)
+            self.gui_undo = gui.add_button("Undo", hint="Undo the last edit of the task")
+            self.gui_undo.on_click(lambda event: self.undo())
+            self.gui_clear = gui.add_button("Clear", hint="Remove every point of the task")
+            self.gui_clear.on_click(lambda event: self.clear())
+            self.gui_readout = gui.add_markdown(texts.task_prompt(self.history.current.kind))
+            self.gui_checking = gui.add_markdown(texts.TASK_CHECKING, visible=False)
+            self.gui_note = gui.add_markdown("", visible=False)
+            self.gui_load = gui.add_upload_button(
+                "Load task (CSV/GeoJSON)", mime_type=",".join(FILE_TYPES)
+            )
+            self.gui_load.on_upload(self._on_load)
+            self.gui_save_geojson = gui.add_button("Save task (GeoJSON)")
+            self.gui_save_geojson.on_click(lambda event: self.save("geojson", event.client))
+            self.gui_save_csv = gui.add_button("Save task (CSV)")
+            self.gui_save_csv.on_click(lambda event: self.save("csv", event.client))
+        self._sync_controls()
+
+    def _sync_controls(self) -> None:
+        draft = self.history.current
+        self.gui_kind.value = draft.kind  # a programmatic write: _on_kind ignores it
+        self.gui_undo.disabled = not self.history.can_undo
+        self.gui_clear.disabled = not len(draft)
+
+    def _set_note(self, text: str) -> None:
+        self.gui_note.content = text
+        self.gui_note.visible = bool(text)
+
+    # -- editing -----------------------------------------------------------------------
+    def _on_mode(self, event: Any) -> None:
+        if event.client is None:
+            return
+        self.set_mode(bool(event.target.value))
+
+    def set_mode(self, on: bool) -> None:
+        """Task mode on (clicks add task points) or off (clicks inspect points)."""
+        with self.session.locked():
+            self.gui_mode.value = on
+            self.session.set_click_handler(self.add_point if on else None, texts.TASK_MODE)
+
+    def add_point(self, point: tuple[float, float]) -> None:
+        """Append ``point`` to the task (a click in task mode)."""
+        with self.session.locked():
+            try:
+                draft = self.history.current.with_point(point)
+            except ValueError as exc:
+                self._set_note(texts.task_failed("Add point", exc))
+                return
+            self._edit(draft)
+
+    def _on_kind(self, event: Any) -> None:
+        if event.client is None:
+            return
+        self.set_kind(str(event.target.value))
+
+    def set_kind(self, kind: str) -> None:
+        """Read the task's vertices as points, a path or an area."""
+        with self.session.locked():
+            if kind == self.history.current.kind:
+                return
+            self._edit(self.history.current.with_kind(kind))
+
+    def undo(self) -> None:
+        """Go back one edit (a point, a kind switch, a clear or a load)."""
+        with self.session.locked():
+            if self.history.undo() is not None:
+                self._set_note("")
+                self._changed()
+
+    def clear(self) -> None:
+        """Remove every vertex (undoable)."""
+        with self.session.locked():
+            if len(self.history.current):
+                self._edit(self.history.current.cleared())
+
+    def load(self, name: str, content: bytes) -> bool:
+        """Load a task file's content (what the upload button does); False and a note on error."""
+        with self.session.locked():
+            kind = self.history.current.kind
+        try:
+            task = task_from_upload(name, content, kind)
+        except ValueError as exc:
+            with self.session.locked():
+                self._set_note(texts.task_load_failed(name, exc))
+            return False
+        with self.session.locked():
+            self._edit(TaskDraft.from_task(task))
+            self._set_note(texts.task_loaded(name, task.kind, len(task.vertices)))
+        return True
+
+    def _on_load(self, event: Any) -> None:
+        upload = event.target.value
+        self.load(str(upload.name), bytes(upload.content))
+
+    def save(self, fmt: str, client: Any) -> bytes | None:
+        """Send the task as a file (``fmt``: "geojson" or "csv") to ``client``; return its bytes."""
+        with self.session.locked():
+            draft = self.history.current
+        try:
+            name, data = task_file(draft.task(), fmt)
+        except ValueError as exc:
+            with self.session.locked():
+                self._set_note(texts.task_failed("Save", exc))
+            return None
+        if client is not None:
+            client.send_file_download(name, data, save_immediately=True)
+        return data
+
+    def _edit(self, draft: TaskDraft) -> None:
+        self.history.edit(draft)
+        self._changed()
+
+    def _changed(self) -> None:
+        """The draft changed: sync the controls and check it against the last frame."""
+        self._sync_controls()
+        frame = self.session.frame
+        self.worker.submit(TaskCheckRequest(None if frame is None else frame.workspace, self.draft))
+
+    @property
+    def draft(self) -> TaskDraft:
+        """The task being edited."""
+        return self.history.current
+
+    # -- the session's frames ------------------------------------------------------------
+    def on_frame(self, frame: Frame) -> None:
+        """A new design was drawn (under the session's lock): check the task against it."""
+        shown = self.view is not None and len(self.view.draft) > 0
+        if len(self.draft) or shown:
+            self.worker.submit(TaskCheckRequest(frame.workspace, self.draft))
+
+    # -- the worker's side ---------------------------------------------------------------
+    def _on_busy(self, busy: bool) -> None:
+        with self.session.locked():
+            if not self._closed:
+                self.gui_checking.visible = busy
+
+    def _on_error(self, request: TaskCheckRequest, message: str) -> None:
+        with self.session.locked():
+            if not self._closed:
+                self.gui_readout.content = texts.task_failed("Check", message)
+
+    def _publish(self, view: TaskView) -> None:
+        with self.session.locked():
+            if self._closed or view.draft is not self.draft:
+                return  # closed, or edited meanwhile: the newer draft is on its way
+            with self.session.batch():
+                self._draw(view)
+                self.gui_readout.content = view.readout
+            self.view = view
+
+    # -- drawing -------------------------------------------------------------------------
+    def _draw(self, view: TaskView) -> None:
+        frame = self.session.frame
+        reach = self.session.design.reach if frame is None else frame.design.reach
+        d = view.drawing
+        scene = self.session.scene
+
+        def z(step: int) -> float:
+            return (TASK_Z + step * TASK_STEP) * reach
+
+        for name, (verts, faces) in (("/task/fill_in", d.fill_in), ("/task/fill_out", d.fill_out)):
+            if self._unchanged(name, verts, len(faces) == 0, reach):
+                continue
+            self.nodes[name] = scene.add_mesh_simple(
+                name,
+                verts,
+                faces,
+                color=_FILLS[name],
+                opacity=style.TASK_FILL_OPACITY,
+                side="double",
+                cast_shadow=False,
+                receive_shadow=False,
+                position=(0.0, 0.0, z(0)),
+            )
+        lines = {
+            "/task/lines_in": d.lines_in,
+            "/task/lines_out": d.lines_out,
+            "/task/draft_lines": d.draft_lines,
+            "/task/breaks_outline": d.breaks,
+            "/task/breaks": d.breaks,
+        }
+        for name, segments in lines.items():
+            if self._unchanged(name, segments, len(segments) == 0, reach):
+                continue
+            rgb, px, step = _LINES[name]
+            self.nodes[name] = scene.add_line_segments(
+                name,
+                segments,
+                rgb,
+                thickness=px,
+                thickness_units="screen",
+                position=(0.0, 0.0, z(step)),
+            )
+        points = {
+            "/task/points_in": d.points_in,
+            "/task/points_out": d.points_out,
+            "/task/draft_points": d.draft_points,
+            "/task/break_points": d.break_points,
+        }
+        for name, pts in points.items():
+            if self._unchanged(name, pts, len(pts) == 0, reach):
+                continue
+            rgb, scale, step = _POINTS[name]
+            self.nodes[name] = scene.add_point_cloud(
+                name,
+                pts,
+                rgb,
+                point_size=scale * style.TASK_POINT_SIZE * reach,
+                point_shape="circle",
+                point_shading="flat",
+                position=(0.0, 0.0, z(step)),
+            )
+
+    def _unchanged(self, name: str, data: np.ndarray, empty: bool, reach: float) -> bool:
+        """True when node ``name`` needs no write (removing it when ``empty``)."""
+        if empty:
+            self._sent.pop(name, None)
+            node = self.nodes.pop(name, None)
+            if node is not None:
+                node.remove()
+            return True
+        sent = self._sent.get(name)
+        if sent is not None and sent[1] == reach and np.array_equal(sent[0], data):
+            return True
+        self._sent[name] = (data, reach)
+        return False
+
+    def close(self) -> None:
+        """Stop the worker (the tab closed)."""
+        with self.session.locked():
+            self._closed = True
+        self.worker.close()

@@ -316,6 +316,7 @@ class TaskPanel:
                 point_size=scale * style.TASK_POINT_SIZE * reach,
                 point_shape="circle",
                 point_shading="flat",
+                precision="float32",  # viser's float16 would move a point by up to 1e-3 reach
                 position=(0.0, 0.0, z(step)),
             )
 

@@ -12,14 +12,18 @@ changes); ``--drag both`` (or ``--links``) sends one event of each per tick.
 
 Latency is measured per pushed update, from the arrival of the oldest event it
 answers (dropped events are answered by the next computation) to the end of
-the push. ``--stub`` also runs the worker with a sink that only stores the
+the push. ``--task points|path|area|FILE`` loads a task into the Task folder
+first (a built-in one of ``--task-size`` vertices across Fig. 1's WF, or a CSV /
+GeoJSON file): the task panel then checks it after each frame in a process of
+its own, and the check's timings are reported (the check, and the wait from the frame to
+the task's readout). ``--stub`` also runs the worker with a sink that only stores the
 frames, to separate the compute from the cost of building the messages
 (``--stub-only`` runs just that). The load average is printed with each run:
 other processes on the machine lengthen every figure. The fill meshes use
 ``mapbox-earcut`` when it is importable (about 3 ms less per A3 update).
 
 Run: ``.venv/bin/python benchmarks/bench_gui.py [--drag a3|link|both] [--rate 50]
-[--seconds 10] [--stub | --stub-only]``
+[--seconds 10] [--task points|path|area|FILE [--task-size 20]] [--stub | --stub-only]``
 """
 
 from __future__ import annotations
@@ -29,6 +33,7 @@ import importlib.util
 import os
 import socket
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -82,7 +87,26 @@ def _expected_final(design: gs.Design, drag: str, values: np.ndarray, rate: floa
     return gs.clamp_design(design)[0]
 
 
-def bench_viser(rate: float, seconds: float, drag: str) -> gs.WorkerStats:
+def _task_file(spec: str, size: int) -> tuple[str, bytes]:
+    """A task file's name and bytes: built in (across Fig. 1's WF, near radius 2.1) or read."""
+    if spec not in ("points", "path", "area"):
+        path = Path(spec)
+        return path.name, path.read_bytes()
+    if spec == "area":  # an annular sector, half its vertices on each arc
+        half = max(2, size // 2)
+        t = np.radians(np.linspace(-60.0, 60.0, half))
+        ring = np.concatenate([2.05 * np.exp(1j * t), 2.2 * np.exp(1j * t[::-1])])
+        xy = np.stack([ring.real, ring.imag], axis=1)
+    else:
+        t = np.radians(np.linspace(-60.0, 60.0, max(2, size)))
+        xy = 2.1 * np.stack([np.cos(t), np.sin(t)], axis=1)
+    rows = "\n".join(f"{x!r},{y!r}" for x, y in xy.tolist())
+    return f"bench-{spec}.csv", f"# ftws task: {spec}\n{rows}\n".encode()
+
+
+def bench_viser(
+    rate: float, seconds: float, drag: str, task: tuple[str, bytes] | None = None
+) -> gs.WorkerStats:
     import viser
 
     from ftws.app import Session
@@ -105,7 +129,12 @@ def bench_viser(rate: float, seconds: float, drag: str) -> gs.WorkerStats:
         for half in (140.0, 120.0, 100.0, 150.0):  # warm up (imports, caches)
             session.set_artificial(3, (-half, half))
             session.worker.wait_idle(30.0)
+        checker = session.task.checker.worker
+        if task is not None:
+            assert session.task.load(*task), session.task.gui_note.content
+            assert checker.wait_idle(60.0)
         session.worker.reset_stats()
+        checker.reset_stats()
         session.frames.clear()
         nodes0, builds0, hits0 = (
             session.nodes_written,
@@ -125,6 +154,7 @@ def bench_viser(rate: float, seconds: float, drag: str) -> gs.WorkerStats:
         late = _run_events(submit, values, rate)
         t_last = time.perf_counter()
         assert session.worker.wait_idle(30.0)
+        assert checker.wait_idle(60.0)
         settle = time.perf_counter() - t_last
         cpu = time.process_time() - cpu0
         stats = session.stats
@@ -138,6 +168,8 @@ def bench_viser(rate: float, seconds: float, drag: str) -> gs.WorkerStats:
             f"layer cache: {session.layer_cache.builds - builds0} items built, "
             f"{session.layer_cache.hits - hits0} reused"
         )
+        if task is not None:
+            _report_task(session, task[0], checker.stats)
         return stats
     finally:
         session.close()
@@ -236,6 +268,20 @@ def _report(
     )
 
 
+def _report_task(session: object, name: str, stats: gs.WorkerStats) -> None:
+    ms = 1e3
+    view = session.task.view  # type: ignore[attr-defined]
+    frame = session.frame  # type: ignore[attr-defined]
+    assert view is not None and view.request.workspace is frame.workspace  # the last frame's
+    print(
+        f"  task {name} ({view.draft.kind}, {len(view.draft)} vertices; last: "
+        f"{'ok' if view.ok else 'not ok'}): {stats.computations} checks for "
+        f"{stats.events} frames; check median {ms * gs.percentile(stats.compute_s, 50):.1f} ms "
+        f"(p95 {ms * gs.percentile(stats.compute_s, 95):.1f}); frame -> task readout sent "
+        f"median {ms * stats.median_latency():.1f} ms, p95 {ms * stats.p95_latency():.1f} ms"
+    )
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rate", type=float, default=50.0, help="events per second")
@@ -247,12 +293,19 @@ def main() -> None:
         help="what to drag: the A3 range, the length of link 2, or both at once",
     )
     parser.add_argument("--links", action="store_true", help="same as --drag both")
+    parser.add_argument(
+        "--task", help="load a task first: points, path, area (built in) or a CSV/GeoJSON file"
+    )
+    parser.add_argument(
+        "--task-size", type=int, default=20, help="vertices of a built-in task (default 20)"
+    )
     parser.add_argument("--stub", action="store_true", help="also run with a stub sink")
     parser.add_argument("--stub-only", action="store_true", help="only run with a stub sink")
     args = parser.parse_args()
     drag = "both" if args.links else args.drag
+    task = None if args.task is None else _task_file(args.task, args.task_size)
     if not args.stub_only:
-        bench_viser(args.rate, args.seconds, drag)
+        bench_viser(args.rate, args.seconds, drag, task)
     if args.stub or args.stub_only:
         bench_stub(args.rate, args.seconds, drag)
 

@@ -23,7 +23,7 @@ IN_WF, OUT_WF = (0.0, 2.1), (3.7, 1.3)
 
 def _settle(session: Session) -> None:
     assert session.worker.wait_idle(30.0)
-    assert session.task.worker.wait_idle(30.0)
+    assert session.task.checker.wait_idle(30.0)
 
 
 class _Client:
@@ -92,16 +92,16 @@ def test_the_check_follows_the_sliders(session: Session) -> None:
     assert panel.view is not None and panel.view.ok is True
     assert panel.gui_readout.content.startswith(gs.TASK_OK)
     assert gs.task_loaded("route.csv", "path", 3) in panel.gui_note.content
-    margins = [panel.view.report.margin]
+    margins = [panel.view.summary["margin"]]
     for half in (130.0, 110.0, 90.0):
         session.set_artificial(3, (-half, half))
         _settle(session)
         view = panel.view
         assert view.request.workspace is session.frame.workspace  # checked on the new frame
-        margins.append(view.report.margin)
-        assert f"margin {view.report.margin:+.4f}" in panel.gui_readout.content
+        margins.append(view.summary["margin"])
+        assert f"margin {view.summary['margin']:+.4f}" in panel.gui_readout.content
     assert len(set(margins)) == len(margins)  # every frame gave its own check
-    assert panel.worker.stats.computations >= 4
+    assert panel.checker.stats.computations >= 4
 
 
 def test_a_breaking_path_is_marked(session: Session) -> None:
@@ -109,7 +109,8 @@ def test_a_breaking_path_is_marked(session: Session) -> None:
     panel.load("route.csv", b"# ftws task: path\n0,2.1\n2.6,1.5\n3.5,1.2\n")
     _settle(session)
     view = panel.view
-    assert view is not None and view.report is not None and view.report.after_failure
+    assert view is not None and view.report is None  # checked in the checker process
+    assert any(v["breaks"] for v in view.summary["after_failure"])
     assert len(view.drawing.breaks) > 0
     for name in ("/task/breaks", "/task/breaks_outline"):
         np.testing.assert_array_equal(panel.nodes[name].points, view.drawing.breaks)
@@ -123,7 +124,7 @@ def test_kind_undo_and_clear(session: Session) -> None:
         panel.add_point(p)
     panel.set_kind("area")
     _settle(session)
-    assert panel.gui_kind.value == "area" and panel.view.report.coverage is not None
+    assert panel.gui_kind.value == "area" and panel.view.summary["coverage"] is not None
     assert {"/task/fill_in", "/task/lines_in"} <= set(panel.nodes)
     panel.clear()
     _settle(session)

@@ -6,9 +6,9 @@ clicking the plane in task mode (**Add points by clicking**: the session
 sends its clicks here instead of to the inspector, and its status line says
 so), with **Undo** and **Clear**, switches it between points, a path and an
 area, and loads or saves it as CSV or GeoJSON. After every frame the task is
-checked against that frame's workspace on the panel's own coalescing worker
-(:func:`ftws.gui.task.check_draft`, so a slow check never holds up the
-regions), then drawn over the regions (inside WF in one colour, outside in
+checked against that frame's workspace in a process of its own
+(:class:`ftws.gui.task_worker.TaskChecker`, newest first, so a slow check
+never holds up the regions), then drawn over the regions (inside WF in one colour, outside in
 another, a path's stretches that break after a failure marked) with the
 check's readout (ok, margin, coverage).
 
@@ -31,11 +31,10 @@ from .gui.task import (
     TaskDraft,
     TaskHistory,
     TaskView,
-    check_draft,
     task_file,
     task_from_upload,
 )
-from .gui.worker import LatestWorker
+from .gui.task_worker import TaskChecker
 from .taskfiles import FILE_TYPES, TASK_KINDS
 
 __all__ = ["TaskPanel"]
@@ -80,8 +79,8 @@ class TaskPanel:
         self.nodes: dict[str, Any] = {}
         self._sent: dict[str, tuple[np.ndarray, float]] = {}
         self._closed = False
-        self.worker: LatestWorker[TaskCheckRequest, TaskView] = LatestWorker(
-            check_draft,
+        #: Checks the task against each frame in a process of its own (newest first).
+        self.checker = TaskChecker(
             self._publish,
             on_error=self._on_error,
             on_busy=self._on_busy,
@@ -222,7 +221,9 @@ class TaskPanel:
         """The draft changed: sync the controls and check it against the last frame."""
         self._sync_controls()
         frame = self.session.frame
-        self.worker.submit(TaskCheckRequest(None if frame is None else frame.workspace, self.draft))
+        self.checker.submit(
+            TaskCheckRequest(None if frame is None else frame.workspace, self.draft)
+        )
 
     @property
     def draft(self) -> TaskDraft:
@@ -234,7 +235,7 @@ class TaskPanel:
         """A new design was drawn (under the session's lock): check the task against it."""
         shown = self.view is not None and len(self.view.draft) > 0
         if len(self.draft) or shown:
-            self.worker.submit(TaskCheckRequest(frame.workspace, self.draft))
+            self.checker.submit(TaskCheckRequest(frame.workspace, self.draft))
 
     # -- the worker's side ---------------------------------------------------------------
     def _on_busy(self, busy: bool) -> None:
@@ -338,4 +339,4 @@ class TaskPanel:
         """Stop the worker (the tab closed)."""
         with self.session.locked():
             self._closed = True
-        self.worker.close()
+        self.checker.close()

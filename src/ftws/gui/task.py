@@ -25,6 +25,7 @@ import functools
 import json
 import time
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -114,6 +115,16 @@ class TaskDraft:
         check_kind(self.kind, "TaskDraft.kind")
         object.__setattr__(self, "xy", _readonly(self.xy))
         object.__setattr__(self, "holes", tuple(_readonly(h) for h in self.holes))
+
+    def __getstate__(self) -> dict[str, Any]:
+        # The cached task is rebuilt where it is needed (a draft crosses to the checker
+        # process); read-only arrays come back writeable from a pickle, so copy them.
+        return {"kind": self.kind, "xy": self.xy, "holes": self.holes}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        object.__setattr__(self, "kind", state["kind"])
+        object.__setattr__(self, "xy", _readonly(state["xy"]))
+        object.__setattr__(self, "holes", tuple(_readonly(h) for h in state["holes"]))
 
     @classmethod
     def from_task(cls, task: Task) -> TaskDraft:
@@ -456,8 +467,10 @@ class TaskView:
     Attributes
     ----------
     request : TaskCheckRequest
-    report : TaskReport or None
-        ``None`` for an empty, incomplete or invalid draft, or no workspace.
+    summary : dict or None
+        :meth:`ftws.TaskReport.summary` of the check (plain data: ``ok``,
+        ``margin``, ``coverage`` ...); ``None`` for an empty, incomplete or
+        invalid draft, or no workspace.
     error : str
         Why the draft is not a valid task ("" when it is).
     drawing : TaskDrawing
@@ -465,14 +478,18 @@ class TaskView:
         Markdown from :func:`ftws.gui.texts.task_readout` (or the prompt or error).
     check_s : float
         Seconds the check took.
+    report : TaskReport or None
+        The report itself, when the check ran in this process (a report does
+        not cross processes; :class:`ftws.gui.task_worker.TaskChecker` sends the rest).
     """
 
     request: TaskCheckRequest
-    report: TaskReport | None
+    summary: dict[str, Any] | None
     error: str
     drawing: TaskDrawing
     readout: str
     check_s: float = 0.0
+    report: TaskReport | None = None
 
     @property
     def draft(self) -> TaskDraft:
@@ -481,8 +498,8 @@ class TaskView:
 
     @property
     def ok(self) -> bool | None:
-        """The report's verdict; ``None`` when nothing was checked."""
-        return None if self.report is None else self.report.ok
+        """The check's verdict; ``None`` when nothing was checked."""
+        return None if self.summary is None else bool(self.summary["ok"])
 
 
 def draft_view(request: TaskCheckRequest) -> TaskView:
@@ -523,4 +540,5 @@ def check_draft(request: TaskCheckRequest) -> TaskView:
     report = check_task(ws, draft.task(), max_explained=READOUT_REASONS)
     drawing = TaskDrawing.of_report(report)
     check_s = time.perf_counter() - t0
-    return TaskView(request, report, "", drawing, texts.task_readout(report), check_s)
+    readout = texts.task_readout(report)
+    return TaskView(request, report.summary(), "", drawing, readout, check_s, report)

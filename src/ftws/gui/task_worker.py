@@ -1,0 +1,194 @@
+"""The task's check in a separate process, the newest request first.
+
+:func:`ftws.gui.task.check_draft` is pure Python and numpy: a path of twenty
+vertices takes 10-40 ms (the exact membership tests, the depth of the
+stretches outside, the path-after-failure analysis, the reasons). On a thread
+it would hold the GIL against the session's own worker and slow every frame
+while a slider is dragged (``benchmarks/bench_gui.py --task path`` measures
+it). :class:`TaskChecker` runs it in a spawned process instead: its thread
+only waits on a pipe. It coalesces like :class:`~ftws.gui.worker.LatestWorker`
+(it is one): while a check runs, newer requests replace each other and only
+the newest is checked next.
+
+The request's workspace crosses the pipe (a pickled
+:class:`ftws.Workspace` holds its regions: about 26 kB and 0.5 ms for Fig. 1);
+a draft crosses only when it changed. A report (:class:`ftws.TaskReport`)
+does not cross, so views from the process carry its plain-data summary.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import threading
+from collections.abc import Callable
+from typing import Any
+
+from .task import TaskCheckRequest, TaskDraft, TaskView, check_draft, draft_view
+from .worker import LatestWorker, WorkerStats
+
+__all__ = ["TaskChecker"]
+
+#: Seconds a closing checker process gets to exit before it is killed.
+_EXIT_WAIT_S = 1.0
+
+
+def _check_child(conn: Any) -> None:
+    """Body of the checker process: ``(workspace, draft or None)`` in, a view's parts out."""
+    draft: TaskDraft | None = None
+    while True:
+        try:
+            message = conn.recv()
+        except (EOFError, OSError):
+            return
+        if message is None:
+            return
+        workspace, new_draft = message
+        if new_draft is not None:
+            draft = new_draft
+        try:
+            if draft is None:
+                raise ValueError("the task check process has no task yet")
+            view = check_draft(TaskCheckRequest(workspace, draft))
+        except ValueError as exc:
+            conn.send(("error", str(exc)))
+            continue
+        except Exception as exc:  # noqa: BLE001 - reported to the GUI, not lost in a child
+            conn.send(("error", f"{type(exc).__name__}: {exc}"))
+            continue
+        conn.send(("view", view.summary, view.error, view.drawing, view.readout, view.check_s))
+
+
+class TaskChecker:
+    """Check task drafts in a spawned process, newest first; publish each view.
+
+    Drafts that need no check (empty, incomplete, invalid, or no workspace
+    yet) are answered on the thread at once. The process starts with the first
+    check and again after it died.
+
+    Parameters
+    ----------
+    publish : callable(TaskView)
+        Called on the checker's thread with every view.
+    on_error : callable(request, message)
+        Called instead when a check raised (the core's message) or the process died.
+    on_busy : callable(bool), optional
+        As :class:`~ftws.gui.worker.LatestWorker`'s: a check is taking a while.
+    name : str
+        Name of the thread.
+
+    Examples
+    --------
+    >>> import ftws
+    >>> views = []
+    >>> checker = TaskChecker(views.append, on_error=print)
+    >>> ws = ftws.compute((1, 2, 1), [(-11, 11), (-100, 100), (-150, 150)])
+    >>> checker.submit(TaskCheckRequest(ws, TaskDraft().with_point((0.0, 2.1))))
+    >>> checker.wait_idle(60.0), views[0].ok, views[0].report is None
+    (True, True, True)
+    >>> checker.close()
+    """
+
+    def __init__(
+        self,
+        publish: Callable[[TaskView], None],
+        *,
+        on_error: Callable[[TaskCheckRequest, str], None],
+        on_busy: Callable[[bool], None] | None = None,
+        name: str = "ftws-task-check",
+    ) -> None:
+        self._ctx = multiprocessing.get_context("spawn")  # fork is unsafe in a threaded server
+        self._process: Any = None
+        self._conn: Any = None
+        self._sent: TaskDraft | None = None  # the draft the process holds
+        self._lock = threading.Lock()  # the process and its pipe
+        self._closed = False
+        #: The coalescing worker whose thread talks to the process.
+        self.worker: LatestWorker[TaskCheckRequest, TaskView] = LatestWorker(
+            self._check, publish, on_error=on_error, on_busy=on_busy, name=name
+        )
+
+    def submit(self, request: TaskCheckRequest, arrival: float | None = None) -> None:
+        """Make ``request`` the newest one (returns at once)."""
+        self.worker.submit(request, arrival)
+
+    def wait_idle(self, timeout: float | None = None) -> bool:
+        """Block until nothing is pending or being checked; ``False`` on timeout."""
+        return self.worker.wait_idle(timeout)
+
+    @property
+    def stats(self) -> WorkerStats:
+        """Counts and timings of the checks (``compute_s``: the round trip to the process)."""
+        return self.worker.stats
+
+    @property
+    def running(self) -> bool:
+        """Whether the checker process is alive."""
+        with self._lock:
+            return self._process is not None and self._process.is_alive()
+
+    def _check(self, request: TaskCheckRequest) -> TaskView:
+        draft = request.draft
+        if request.workspace is None or not len(draft) or draft.error:
+            return draft_view(request)
+        with self._lock:
+            if self._closed:
+                raise ValueError("the task checker is closed")
+            conn = self._connection()
+            try:
+                conn.send((request.workspace, None if draft is self._sent else draft))
+                self._sent = draft
+                reply = conn.recv()
+            except (EOFError, OSError):
+                code = self._process.exitcode if self._process is not None else None
+                self._stop()
+                raise ValueError(
+                    f"the task check process stopped unexpectedly (exit code {code}); "
+                    "the next check starts a new one"
+                ) from None
+        kind, *payload = reply
+        if kind == "error":
+            raise ValueError(str(payload[0]))
+        summary, error, drawing, readout, check_s = payload
+        return TaskView(request, summary, error, drawing, readout, check_s)
+
+    def _connection(self) -> Any:
+        """The pipe to the process, started if needed (under ``_lock``)."""
+        if self._process is None or not self._process.is_alive():
+            self._stop()
+            parent, child = self._ctx.Pipe()
+            self._process = self._ctx.Process(
+                target=_check_child, args=(child,), name="ftws-task-check", daemon=True
+            )
+            self._process.start()
+            child.close()
+            self._conn = parent
+            self._sent = None
+        return self._conn
+
+    def _stop(self) -> None:
+        """End the process (under ``_lock``)."""
+        process, conn = self._process, self._conn
+        self._process = self._conn = None
+        self._sent = None
+        if conn is not None:
+            try:
+                conn.send(None)
+            except (OSError, ValueError):
+                pass
+        if process is not None:
+            process.join(_EXIT_WAIT_S)
+            if process.is_alive():
+                process.kill()
+                process.join(_EXIT_WAIT_S)
+        if conn is not None:
+            conn.close()
+
+    def close(self) -> None:
+        """End the process (a check in progress ends at once) and the thread."""
+        self._closed = True
+        process = self._process  # read without the lock: a check may hold it, waiting
+        if process is not None and process.is_alive():
+            process.kill()  # the waiting thread then gets EOF and lets go of the lock
+        self.worker.close()
+        with self._lock:
+            self._stop()

@@ -8,6 +8,7 @@ the benchmark does, and driven through the methods its controls call.
 from __future__ import annotations
 
 import json
+import time
 from types import SimpleNamespace
 
 import numpy as np
@@ -201,3 +202,75 @@ def test_save_sends_files_that_load_back(session: Session) -> None:
     assert panel.draft.kind == "path"
     np.testing.assert_array_equal(panel.draft.xy, [IN_WF, (0.4, 2.06)])
     assert panel.save("csv", None) == csv
+
+
+# -- design for the task -----------------------------------------------------------------
+
+# In W0 but outside Fig. 1's WF; one generation of the search puts both in WF.
+DESIGNABLE = b"# ftws task: points\n2.6,0.4\n2.6,-0.4\n"
+
+
+def _wait(predicate, timeout: float = 60.0) -> None:
+    deadline = time.monotonic() + timeout
+    while not predicate():
+        assert time.monotonic() < deadline, "timed out"
+        time.sleep(0.05)
+
+
+def test_design_for_task_moves_the_sliders_and_the_readout_turns_ok(session: Session) -> None:
+    panel = session.task
+    assert panel.load("two.csv", DESIGNABLE)
+    _settle(session)
+    assert panel.view.ok is False and panel.gui_readout.content.startswith(gs.TASK_NOT_OK)
+    panel.gui_design_maxiter.value = 1
+    before = session.design
+    job = panel.start_design()
+    assert job is not None and panel.start_design() is None  # one search at a time
+    assert panel.gui_design_cancel.visible and panel.gui_design.disabled
+    assert job.join(180.0)
+    result = panel.last_result
+    assert result is not None and result.success and result.task_report.ok
+    _wait(lambda: session.design.artificial == result.artificial)
+    assert session.design.links == before.links and session.design.failures == before.failures
+    _settle(session)
+    assert panel.view.ok is True and panel.gui_readout.content.startswith(gs.TASK_OK)
+    assert panel.view.summary["margin"] == pytest.approx(result.task_report.margin, abs=1e-12)
+    assert "Designed for the task (" in panel.gui_design_job.content
+    assert not panel.gui_design_cancel.visible and not panel.gui_design.disabled
+    assert "Designed for the task:" in session.gui_status.content
+    assert session.gui_artificial[0].value == pytest.approx(result.artificial[0])
+
+
+def test_design_for_task_cancel_keeps_the_sliders(session: Session) -> None:
+    panel = session.task
+    assert panel.load("two.csv", DESIGNABLE)
+    before = session.design
+    progressed = []
+    job = panel.start_design()
+    assert job is not None
+    original = job._on_progress
+
+    def spy(fraction: float, best: float) -> None:
+        progressed.append(fraction)
+        original(fraction, best)
+
+    job._on_progress = spy
+    _wait(lambda: len(progressed) > 0, timeout=120.0)
+    panel.cancel_design()
+    assert job.join(60.0)
+    assert panel.last_result is not None and panel.last_result.stopped
+    assert session.design == before
+    assert "Cancelled after" in panel.gui_design_job.content
+    assert "Sliders unchanged" in panel.gui_design_job.content
+
+
+def test_design_for_task_says_why_it_cannot_start(session: Session) -> None:
+    panel = session.task
+    assert panel.start_design() is None  # no task yet
+    assert panel.gui_design_job.content.startswith("⚠ **Design for task:**")
+    assert "needs at least 1 point" in panel.gui_design_job.content
+    assert panel.load("far.csv", b"4.5,0\n")  # beyond the reach 4
+    job = panel.start_design()
+    assert job is not None and job.join(120.0)  # refused by design_for_task, in its process
+    assert "beyond the arm's reach 4" in panel.gui_design_job.content
+    assert panel.last_result is None and not panel.gui_design_cancel.visible

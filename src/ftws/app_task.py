@@ -12,29 +12,42 @@ never holds up the regions), then drawn over the regions (inside WF in one colou
 another, a path's stretches that break after a failure marked) with the
 check's readout (ok, margin, coverage).
 
+**Design for task** runs :func:`ftws.design_for_task` in a separate process
+(:class:`ftws.gui.jobs.OptimiseJob`, as Optimise does) with a progress bar and
+**Cancel design**; when it finds limits that make the task failure tolerant,
+the sliders move there and the readout follows.
+
 The pure logic is :mod:`ftws.gui.task`; this module reads handles, calls it,
 and writes handles and scene nodes.
 """
 
 from __future__ import annotations
 
+import threading
+import time
 from typing import Any
 
 import numpy as np
 
 from .gui import style, texts
+from .gui.constants import MAX_GENERATIONS, MAX_SEED
+from .gui.design import Design, clamp_design
 from .gui.frame import Frame
+from .gui.jobs import OptimiseJob, design_from_result
 from .gui.layout import TASK_STEP, TASK_Z
 from .gui.session import SessionInterface
 from .gui.task import (
     TaskCheckRequest,
+    TaskDesignOptions,
     TaskDraft,
     TaskHistory,
     TaskView,
+    task_design_kwargs,
     task_file,
     task_from_upload,
 )
 from .gui.task_worker import TaskChecker
+from .taskdesign import TASK_OBJECTIVES, TaskDesignResult, design_for_task
 from .taskfiles import FILE_TYPES, TASK_KINDS
 
 __all__ = ["TaskPanel"]
@@ -79,6 +92,12 @@ class TaskPanel:
         self.nodes: dict[str, Any] = {}
         self._sent: dict[str, tuple[np.ndarray, float]] = {}
         self._closed = False
+        #: The running (or last) design-for-task search, and its last result.
+        self.design_job: OptimiseJob | None = None
+        self.last_result: TaskDesignResult | None = None
+        self._design_objective = "margin"
+        self._design_t0 = 0.0
+        self._job_lock = threading.Lock()
         #: Checks the task against each frame in a process of its own (newest first).
         self.checker = TaskChecker(
             self._publish,
@@ -121,6 +140,35 @@ class TaskPanel:
             self.gui_save_geojson.on_click(lambda event: self.save("geojson", event.client))
             self.gui_save_csv = gui.add_button("Save task (CSV)")
             self.gui_save_csv.on_click(lambda event: self.save("csv", event.client))
+            with gui.add_folder("Design for task", expand_by_default=False):
+                defaults = TaskDesignOptions()
+                self.gui_objective = gui.add_dropdown(
+                    "Maximise",
+                    TASK_OBJECTIVES,
+                    initial_value=defaults.objective,
+                    hint="Once the task is failure tolerant: its margin in WF, or WF's area",
+                )
+                self.gui_design_symmetric = gui.add_checkbox(
+                    "Search symmetric ±a", defaults.symmetric
+                )
+                self.gui_design_links = gui.add_checkbox(
+                    "Search link lengths too", defaults.optimize_links
+                )
+                self.gui_design_seed = gui.add_number(
+                    "Search seed", defaults.seed, min=0, max=MAX_SEED, step=1
+                )
+                self.gui_design_maxiter = gui.add_slider(
+                    "Search generations", 1, MAX_GENERATIONS, 1, defaults.maxiter
+                )
+                self.gui_design = gui.add_button(
+                    "Design for task",
+                    hint="Search artificial limits that make the task failure tolerant",
+                )
+                self.gui_design.on_click(lambda event: self.start_design())
+                self.gui_design_job = gui.add_markdown("", visible=False)
+                self.gui_design_progress = gui.add_progress_bar(0.0, visible=False)
+                self.gui_design_cancel = gui.add_button("Cancel design", visible=False, color="red")
+                self.gui_design_cancel.on_click(lambda event: self.cancel_design())
         self._sync_controls()
 
     def _sync_controls(self) -> None:
@@ -237,6 +285,83 @@ class TaskPanel:
         if len(self.draft) or shown:
             self.checker.submit(TaskCheckRequest(frame.workspace, self.draft))
 
+    # -- design for the task ---------------------------------------------------------------
+    def design_options(self) -> TaskDesignOptions:
+        """The design-for-task options the controls show."""
+        return TaskDesignOptions(
+            objective=str(self.gui_objective.value),
+            symmetric=bool(self.gui_design_symmetric.value),
+            optimize_links=bool(self.gui_design_links.value),
+            seed=int(self.gui_design_seed.value),
+            maxiter=int(self.gui_design_maxiter.value),
+        )
+
+    def _design_message(self, text: str, running: bool) -> None:
+        self.gui_design_job.content = text
+        self.gui_design_job.visible = True
+        self.gui_design_progress.visible = running
+        self.gui_design_cancel.visible = running
+        self.gui_design.disabled = running
+
+    def start_design(self) -> OptimiseJob | None:
+        """Search limits for the task on the current design (None if one runs or it is invalid)."""
+        with self._job_lock:
+            job = self.design_job
+            if job is not None and job.running:
+                return None
+            with self.session.locked():
+                design: Design = self.session.design
+                options = self.design_options()
+                try:
+                    kwargs = task_design_kwargs(design, self.draft.task(), options)
+                except ValueError as exc:
+                    self._design_message(texts.task_failed("Design for task", exc), False)
+                    return None
+                self._design_message(texts.TASK_DESIGN_STARTING, True)
+                self.gui_design_progress.value = 0.0
+                self._design_objective = options.objective
+                self._design_t0 = time.perf_counter()
+            job = OptimiseJob(
+                kwargs,
+                on_progress=self._design_progress,
+                on_done=self._design_done,
+                on_error=self._design_error,
+                run=design_for_task,
+            )
+            self.design_job = job
+            return job.start()
+
+    def _design_progress(self, fraction: float, best: float) -> None:
+        with self.session.locked():
+            elapsed = time.perf_counter() - self._design_t0
+            self.gui_design_progress.value = round(100.0 * min(max(fraction, 0.0), 1.0), 1)
+            self.gui_design_job.content = texts.task_design_progress(
+                fraction, best, self._design_objective, elapsed
+            )
+
+    def _design_error(self, message: str) -> None:
+        with self.session.locked():
+            self._design_message(texts.task_failed("Design for task", message), False)
+
+    def _design_done(self, result: Any) -> None:
+        assert isinstance(result, TaskDesignResult)  # the job ran design_for_task
+        self.last_result = result
+        with self.session.locked():
+            if result.stopped or not result.success:
+                self._design_message(texts.task_design_ended(result, result.message), False)
+                return
+            design, note = clamp_design(design_from_result(self.session.design, result))
+            self._design_message(texts.task_design_ended(result, result.message, note), False)
+            self.session.submit(design, texts.task_design_applied(result))
+
+    def cancel_design(self) -> None:
+        """Stop the search; it reports its best design so far and leaves the sliders."""
+        job = self.design_job
+        if job is not None and job.running:
+            job.cancel()
+            with self.session.locked():
+                self.gui_design_job.content = texts.CANCELLING
+
     # -- the worker's side ---------------------------------------------------------------
     def _on_busy(self, busy: bool) -> None:
         with self.session.locked():
@@ -336,7 +461,10 @@ class TaskPanel:
         return False
 
     def close(self) -> None:
-        """Stop the worker (the tab closed)."""
+        """Stop the checker and any design search (the tab closed)."""
         with self.session.locked():
             self._closed = True
+        job = self.design_job
+        if job is not None and job.running:
+            job.cancel()
         self.checker.close()

@@ -193,7 +193,9 @@ def design_from_result(design: Design, result: OptimizeResult) -> Design:
     return dataclasses.replace(design, links=result.links, artificial=result.artificial)
 
 
-def _optimise_child(kwargs: dict[str, Any], out: Any, cancel: Any) -> None:
+def _optimise_child(
+    kwargs: dict[str, Any], out: Any, cancel: Any, run: Callable[..., OptimizeResult] = optimize
+) -> None:
     """Body of the optimiser process: progress and the result go back through ``out``."""
     last = [0.0]
 
@@ -205,7 +207,7 @@ def _optimise_child(kwargs: dict[str, Any], out: Any, cancel: Any) -> None:
         return not cancel.is_set()
 
     try:
-        result = optimize(**kwargs, progress=progress)
+        result = run(**kwargs, progress=progress)
     except ValueError as exc:
         out.put(("error", str(exc)))
         return
@@ -231,6 +233,10 @@ class OptimiseJob:
     on_error : callable(message)
         Called instead of ``on_done`` for invalid options (the message of
         :func:`ftws.optimize`'s ``ValueError``) or a process that died.
+    run : callable, optional
+        The search to run, a module-level function taking ``kwargs`` and
+        ``progress`` as :func:`ftws.optimize` does (default); e.g.
+        :func:`ftws.design_for_task` for the Task folder.
     """
 
     def __init__(
@@ -240,6 +246,7 @@ class OptimiseJob:
         on_progress: Callable[[float, float], None],
         on_done: Callable[[OptimizeResult], None],
         on_error: Callable[[str], None],
+        run: Callable[..., OptimizeResult] = optimize,
     ) -> None:
         if "progress" in kwargs:
             raise ValueError("kwargs must not hold 'progress'; the job reports progress itself")
@@ -250,7 +257,7 @@ class OptimiseJob:
         self._cancel = ctx.Event()
         self._process = ctx.Process(
             target=_optimise_child,
-            args=(self.kwargs, self._queue, self._cancel),
+            args=(self.kwargs, self._queue, self._cancel, run),
             name="ftws-optimise",
             daemon=True,
         )

@@ -14,7 +14,10 @@ GUI checks it against every frame's workspace and draws it over the regions.
   readout), run on the task panel's worker after each frame;
 - :class:`TaskDrawing`: what is drawn: the parts inside WF in one colour, the
   parts outside in another, and for a path the stretches that break after a
-  failure (:attr:`ftws.taskpaths.PathBreak.stretches`).
+  failure (:attr:`ftws.taskpaths.PathBreak.stretches`);
+- :class:`TaskDesignOptions` and :func:`task_design_kwargs`: what the "Design
+  for task" button asks of :func:`ftws.design_for_task` (run by
+  :class:`ftws.gui.jobs.OptimiseJob` in a process of its own).
 
 Coordinates are in the units of the link lengths, as in :class:`ftws.Task`.
 """
@@ -33,6 +36,7 @@ import shapely
 import shapely.ops
 
 from ..names import FAILURE_TOLERANT
+from ..taskdesign import TASK_OBJECTIVES
 from ..taskfiles import (
     MAX_TASK_POINTS,
     check_file_type,
@@ -43,6 +47,8 @@ from ..taskfiles import (
 from ..tasks import Task, TaskReport, check_task
 from ..workspace import Workspace
 from . import texts
+from .design import Design
+from .jobs import OptimiseOptions, optimise_kwargs
 from .meshes import mesh_from_geometry, segments_from_polylines
 
 __all__ = [
@@ -50,12 +56,14 @@ __all__ = [
     "READOUT_REASONS",
     "TASK_FILE_FORMATS",
     "TaskCheckRequest",
+    "TaskDesignOptions",
     "TaskDraft",
     "TaskDrawing",
     "TaskHistory",
     "TaskView",
     "check_draft",
     "draft_view",
+    "task_design_kwargs",
     "task_file",
     "task_from_upload",
 ]
@@ -542,3 +550,70 @@ def check_draft(request: TaskCheckRequest) -> TaskView:
     check_s = time.perf_counter() - t0
     readout = texts.task_readout(report)
     return TaskView(request, report.summary(), "", drawing, readout, check_s, report)
+
+
+# -- design for the task ---------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class TaskDesignOptions:
+    """What the "Design for task" button searches (see :func:`ftws.design_for_task`).
+
+    Attributes
+    ----------
+    objective : {"margin", "area"}
+        Once the task is failure tolerant, maximise its margin in WF, or WF's area.
+    symmetric : bool
+        Search ``+-a_i`` per joint.
+    optimize_links : bool
+        Also search link lengths, their sum held at the current one.
+    seed : int
+    maxiter : int
+        Generations of differential evolution.
+    """
+
+    objective: str = "margin"
+    symmetric: bool = True
+    optimize_links: bool = False
+    seed: int = 0
+    maxiter: int = OptimiseOptions().maxiter
+
+
+def task_design_kwargs(design: Design, task: Task, options: TaskDesignOptions) -> dict[str, Any]:
+    """Keyword arguments of :func:`ftws.design_for_task` for the GUI's design, task and options.
+
+    The design's links, failure set and physical limits are kept (link
+    lengths searched stay inside the GUI's range, as for Optimise); WF need
+    not be in one piece, only the task matters.
+
+    Raises
+    ------
+    ValueError
+        For an unknown objective.
+
+    Examples
+    --------
+    >>> from ftws.gui.presets import PRESETS
+    >>> kw = task_design_kwargs(PRESETS["Fig. 1"], Task(points=[(2.6, 0.4)]), TaskDesignOptions())
+    >>> kw["objective"], kw["connected"], kw["links"]
+    ('margin', False, (1.0, 2.0, 1.0))
+    >>> task_design_kwargs(PRESETS["Fig. 1"], Task(points=[(2.6, 0.4)]),
+    ...                    TaskDesignOptions(objective="speed"))
+    Traceback (most recent call last):
+    ...
+    ValueError: objective must be one of margin, area, got 'speed'
+    """
+    if options.objective not in TASK_OBJECTIVES:
+        raise ValueError(
+            f"objective must be one of {', '.join(TASK_OBJECTIVES)}, got {options.objective!r}"
+        )
+    search = OptimiseOptions(
+        symmetric=options.symmetric,
+        connected=False,
+        optimize_links=options.optimize_links,
+        seed=options.seed,
+        maxiter=options.maxiter,
+    )
+    kwargs = optimise_kwargs(design, search)
+    kwargs.update(task=task, objective=options.objective)
+    return kwargs

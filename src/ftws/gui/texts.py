@@ -39,6 +39,7 @@ __all__ = [
     "STARTING",
     "STUDIES_PROMPT",
     "TASK_CHECKING",
+    "TASK_DESIGN_STARTING",
     "TASK_MODE",
     "TASK_NOT_OK",
     "TASK_OK",
@@ -66,6 +67,9 @@ __all__ = [
     "status_markdown",
     "sweep_ended",
     "sweep_started",
+    "task_design_applied",
+    "task_design_ended",
+    "task_design_progress",
     "task_failed",
     "task_invalid",
     "task_load_failed",
@@ -680,3 +684,57 @@ def task_readout(report: TaskReport) -> str:
     if report.unexplained:
         lines.append(f"… and {report.unexplained} more outside WF")
     return "  \n".join(lines)
+
+
+#: The design-for-task job line while its process starts.
+TASK_DESIGN_STARTING = "Designing for the task: starting the search process…"
+
+
+def task_design_progress(fraction: float, best: float, objective: str, elapsed_s: float) -> str:
+    """The job line while the design for the task runs (``best``: 0 before a design holds it).
+
+    Examples
+    --------
+    >>> task_design_progress(0.5, 0.0123, "margin", 4.2)
+    'Designing for the task: 50 % · best margin so far 0.0123 · 4 s'
+    >>> task_design_progress(0.1, 0.0, "area", 1.0)
+    'Designing for the task: 10 % · no design holds the task yet · 1 s'
+    """
+    head = f"Designing for the task: {100 * fraction:.0f} %"
+    what = "WF area" if objective == "area" else "margin"
+    best_text = f"best {what} so far {best:.4g}" if best > 0 else "no design holds the task yet"
+    return f"{head} · {best_text} · {elapsed_s:.0f} s"
+
+
+def task_design_ended(result: OptimizeResult, message: str, note: str = "") -> str:
+    """The job line when the design for the task ends: cancelled, not found, or applied.
+
+    Parameters
+    ----------
+    result : TaskDesignResult
+        From :func:`ftws.design_for_task`.
+    message : str
+        Its ``message`` (what was found, or why no design holds the task).
+    note : str
+        What was clamped when the design was applied.
+    """
+    done = f"{result.evaluations} designs in {result.seconds:.1f} s"
+    if result.stopped:
+        return f"Cancelled after {done}: {message}. Sliders unchanged."
+    if not result.success:
+        return f"⚠ {message[:1].upper()}{message[1:]} ({done}). Sliders unchanged."
+    return (
+        f"Designed for the task ({done}): {message}; {_limits(result.artificial)}. {note}".strip()
+    )
+
+
+def task_design_applied(result: OptimizeResult) -> str:
+    """The status note when the sliders move to the design for the task.
+
+    Examples
+    --------
+    >>> from types import SimpleNamespace
+    >>> task_design_applied(SimpleNamespace(artificial=[(-1, 1), (-2, 2), (-3, 3)]))
+    'Designed for the task: A1 = [-1.00, 1.00]°, A2 = [-2.00, 2.00]°, A3 = [-3.00, 3.00]°.'
+    """
+    return f"Designed for the task: {_limits(result.artificial)}."

@@ -548,3 +548,96 @@ def test_inspector_shows_manifolds_verdict_and_what_if(page) -> None:
         page.set_viewport_size(VIEWPORT)
         page.wait_for_timeout(500)
     _press(page, "Close inspector")
+
+
+# -- the task folder (issue 11) ----------------------------------------------------------
+
+# The task's colours as drawn: the points are flat sprites, rendered in their exact colour
+# (measured: about 90 pixels of (86, 180, 233) a point); the tolerance stays below the
+# antialiased edge of W0 (#0072B2 over white passes near sky blue).
+TASK_IN_RGB, TASK_OUT_RGB, TASK_TOL = gs.TASK_INSIDE_RGB, gs.TASK_OUTSIDE_RGB, 12
+
+
+def _task_points() -> np.ndarray:
+    """Five points in Fig. 1's WF and seven in W0 beyond it (x about 2.6), for one generation
+    of "Design for task" to put all twelve in WF."""
+    inside = np.radians(np.linspace(55.0, 75.0, 5))
+    outside = np.radians(np.linspace(-15.0, 15.0, 7))
+    return np.concatenate(
+        [
+            2.12 * np.stack([np.cos(inside), np.sin(inside)], axis=1),
+            2.6 * np.stack([np.cos(outside), np.sin(outside)], axis=1),
+        ]
+    )
+
+
+def _task_readout(page, text: str) -> str:
+    """The task readout's whole text, found by a piece of it."""
+    return page.get_by_text(text).first.locator("xpath=ancestor::div[1]").inner_text()
+
+
+def _upload_task(page, path: Path) -> None:
+    with page.expect_file_chooser() as chooser:
+        _press(page, "Load task (CSV/GeoJSON)")
+    chooser.value.set_files(str(path))
+
+
+def test_task_loaded_drawn_read_out_and_designed_for(page, tmp_path: Path) -> None:
+    base = _reset(page)
+    task_file = tmp_path / "task.csv"
+    task_file.write_text(
+        "# ftws task: points\nx,y\n" + "".join(f"{x!r},{y!r}\n" for x, y in _task_points().tolist())
+    )
+    _upload_task(page, task_file)
+    _wait_for_text(page, "Loaded task.csv: points, 12 points.")
+    _wait_for_text(page, "7 of 12 points outside WF")
+    assert "margin -" in _task_readout(page, "7 of 12 points outside WF")
+    # Drawn: five sky-blue points in WF, seven black ones beyond it.
+    drawn = _wait_for_picture(
+        page,
+        lambda img: (
+            _count(img, TASK_IN_RGB, TASK_TOL) > 40
+            and _count(img, TASK_OUT_RGB, TASK_TOL) > _count(base, TASK_OUT_RGB, TASK_TOL) + 60
+        ),
+    )
+    blue_before = _count(drawn, TASK_IN_RGB, TASK_TOL)
+    # One generation of the search (a few seconds) puts all twelve in WF.
+    page.get_by_text("Design for task", exact=True).first.click()  # open the folder
+    _row(page, "Search generations").locator("input.mantine-NumberInput-input").fill("1")
+    page.wait_for_timeout(500)
+    _press(page, "Design for task")
+    _wait_for_text(page, "Designed for the task (", timeout_ms=180_000)
+    _wait_for_text(page, "Task ok:")
+    assert "margin +" in _task_readout(page, "Task ok:")
+    page.wait_for_function(
+        "s => !document.body.innerText.includes(s)", arg=FIG1_SHARE, timeout=20_000
+    )
+    assert abs(_thumb_value(page, "A1 artificial", 1) - 11.0) > 5.0  # the sliders moved
+    after = _wait_for_picture(
+        page, lambda img: _count(img, TASK_IN_RGB, TASK_TOL) > 1.8 * blue_before
+    )
+    (tmp_path / "task.png").write_bytes(page.screenshot())
+    assert _count(after, TASK_IN_RGB, TASK_TOL) > 1.8 * blue_before
+    _press(page, "Clear")
+    _wait_for_text(page, "No task yet.")
+    _reset(page)
+
+
+def test_task_mode_clicks_add_points_and_undo_removes_them(page) -> None:
+    _reset(page)
+    _checkbox(page, "Add points by clicking").check()
+    _wait_for_text(page, "Task mode:")
+    _click_colour(page, WF_RGB, WF_TOL)  # a task point, not the inspector
+    _wait_for_text(page, "Task ok:")
+    assert "points, 1 point" in _task_readout(page, "Task ok:")
+    assert page.get_by_text("✓ WF in").count() == 0  # the inspector stayed shut
+    _click_colour(page, W0_ONLY_RGB, W0_ONLY_TOL)
+    _wait_for_text(page, "1 of 2 points outside WF")
+    _press(page, "Undo")
+    _wait_for_text(page, "Task ok:")
+    _checkbox(page, "Add points by clicking").uncheck()
+    page.wait_for_function(
+        "s => !document.body.innerText.includes(s)", arg="Task mode:", timeout=10_000
+    )
+    _press(page, "Clear")
+    _wait_for_text(page, "No task yet.")

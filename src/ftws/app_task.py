@@ -65,7 +65,6 @@ _POINTS = {
     "/task/points_in": (style.TASK_INSIDE_RGB, 1.0, 4),
     "/task/points_out": (style.TASK_OUTSIDE_RGB, 1.0, 4),
     "/task/draft_points": (style.TASK_DRAFT_RGB, 1.0, 4),
-    "/task/break_points": (style.TASK_BREAK_RGB, 1.4, 5),
 }
 _FILLS = {
     "/task/fill_in": style.TASK_INSIDE_RGB,
@@ -429,7 +428,6 @@ class TaskPanel:
             "/task/points_in": d.points_in,
             "/task/points_out": d.points_out,
             "/task/draft_points": d.draft_points,
-            "/task/break_points": d.break_points,
         }
         for name, pts in points.items():
             if self._unchanged(name, pts, len(pts) == 0, reach):

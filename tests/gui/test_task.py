@@ -279,7 +279,8 @@ def test_a_breaking_path_marks_where_the_best_branch_cannot_go() -> None:
     line = shapely.LineString(path)
     on_path = shapely.distance(shapely.points(d.breaks[:, :, :2].reshape(-1, 2)), line)
     assert np.max(on_path) < 1e-6  # float32 coordinates
-    np.testing.assert_allclose(d.break_points[0, :2], brk.point, atol=1e-6)
+    # The first marked stretch starts where the best branch stops.
+    np.testing.assert_allclose(d.breaks[0, 0, :2], brk.point, atol=1e-6)
     assert "✗ joint 3 locks in (20.0°, 40.0°)" in view.readout
 
 

@@ -37,7 +37,7 @@ def test_the_process_gives_what_the_check_gives_here(checker) -> None:
     here = check_draft(request)
     assert view.request is request and view.report is None and here.report is not None
     assert view.summary == here.summary and view.readout == here.readout
-    for name in ("points_in", "points_out", "lines_in", "lines_out", "breaks", "break_points"):
+    for name in ("points_in", "points_out", "lines_in", "lines_out", "breaks"):
         np.testing.assert_array_equal(getattr(view.drawing, name), getattr(here.drawing, name))
     assert checker.running
 

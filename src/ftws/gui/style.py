@@ -175,9 +175,9 @@ TASK_LINE_PX = 4.0
 TASK_BREAK_PX = 6.0
 TASK_BREAK_OUTLINE_PX = 10.0
 #: Diameter of a task point (and of a path's or area's vertex), in reaches.
-TASK_POINT_SIZE = 0.022
+TASK_POINT_SIZE = 0.014
 #: Opacity of an area's fills (inside and outside WF).
-TASK_FILL_OPACITY = 0.45
+TASK_FILL_OPACITY = 0.35
 
 # -- the design-studies plot -----------------------------------------------------------
 

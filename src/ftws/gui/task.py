@@ -359,9 +359,8 @@ class TaskDrawing:
         The path's stretches, or the area's outline, inside and outside WF.
     breaks : ndarray, shape (N, 2, 3)
         A path's stretches that break after a failure: for each failing
-        lock-angle interval, where the branch that gets furthest cannot go.
-    break_points : ndarray, shape (N, 3)
-        Where that branch stops.
+        lock-angle interval, where the branch that gets furthest cannot go
+        (the first one starts where that branch stops, :attr:`~ftws.taskpaths.PathBreak.point`).
     fill_in, fill_out : (vertices (V, 3), faces (F, 3))
         The area's parts inside and outside WF, as meshes.
     draft_points : ndarray, shape (N, 3)
@@ -375,7 +374,6 @@ class TaskDrawing:
     lines_in: Segments
     lines_out: Segments
     breaks: Segments
-    break_points: Points
     fill_in: tuple[Points, Faces]
     fill_out: tuple[Points, Faces]
     draft_points: Points
@@ -394,7 +392,6 @@ class TaskDrawing:
             lines_in=none_seg,
             lines_out=none_seg,
             breaks=none_seg,
-            break_points=none_pts,
             fill_in=_empty_mesh(),
             fill_out=_empty_mesh(),
             draft_points=_points(np.concatenate([xy, *draft.holes]) if draft.holes else xy),
@@ -412,20 +409,17 @@ class TaskDrawing:
         none_seg = _line_segments(None)
         lines_in = lines_out = breaks = none_seg
         fill_in = fill_out = _empty_mesh()
-        break_points = _points(np.zeros((0, 2)))
         geom = task.geometry
         if task.kind == "path":
             inside = geom if outside.is_empty else shapely.difference(geom, outside)
             lines_in, lines_out = _line_segments(inside), _line_segments(outside)
-            stretches, stops = [], []
+            stretches = []
             for verdict in report.after_failure:
                 for b in verdict.breaks:
                     for s0, s1 in b.stretches[b.branch]:
                         if s1 > s0:
                             stretches.append(shapely.ops.substring(geom, s0, s1))
-                    stops.append(b.point)
             breaks = _line_segments(shapely.GeometryCollection(stretches))
-            break_points = _points(np.asarray(stops, dtype=float))
         elif task.kind == "area":
             outside = _polygons(outside)
             inside = geom if outside.is_empty else _polygons(shapely.difference(geom, outside))
@@ -442,7 +436,6 @@ class TaskDrawing:
             lines_in=lines_in,
             lines_out=lines_out,
             breaks=breaks,
-            break_points=break_points,
             fill_in=fill_in,
             fill_out=fill_out,
             draft_points=_points(np.zeros((0, 2))),

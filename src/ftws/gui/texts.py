@@ -668,21 +668,24 @@ def task_readout(report: TaskReport) -> str:
     lines = [head, f"{shape} · {_margin(report)}"]
     if report.coverage is not None:
         lines.append(f"coverage {100 * report.coverage:.1f} % of the area inside WF")
+    details: list[str] = []
     for verdict in report.after_failure:
         if verdict.ok:
-            lines.append(f"✓ joint {verdict.joint} locks: the path can still be followed")
+            details.append(f"✓ joint {verdict.joint} locks: the path can still be followed")
         for b in verdict.breaks:
             lo, hi = (np.degrees(a) for a in b.lock_range)
-            lines.append(
+            details.append(
                 f"✗ joint {verdict.joint} locks in ({lo:.1f}°, {hi:.1f}°): at "
                 f"{np.degrees(b.lock_angle):.1f}° the arm follows the path only to "
                 f"s = {b.s:.3g} of {verdict.length:.3g}, at ({b.point[0]:.3f}, "
                 f"{b.point[1]:.3f}): {b.cause}"
             )
     for r in report.reasons:
-        lines.append(f"({r.point[0]:.3f}, {r.point[1]:.3f}): {r.reason}")
+        details.append(f"({r.point[0]:.3f}, {r.point[1]:.3f}): {r.reason}")
     if report.unexplained:
-        lines.append(f"… and {report.unexplained} more outside WF")
+        details.append(f"… and {report.unexplained} more outside WF")
+    if details:  # per failure and per point: smaller, under the verdict
+        lines.append("<small>" + "<br>".join(details) + "</small>")
     return "  \n".join(lines)
 
 

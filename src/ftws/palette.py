@@ -31,6 +31,12 @@ REGION_LABELS: dict[str, str] = {
     "W3": "W3 (joint 3 fails)",
     "WF": "WF (failure-tolerant)",
 }
+#: A task drawn over the regions: what lies in WF, what lies outside WF, where a path breaks.
+TASK_COLORS: dict[str, str] = {
+    "inside": "#000000",
+    "outside": "#C00000",
+    "break": "#C00000",
+}
 
 #: A task drawn over the regions (``ftws.Task``): its parts inside WF (sky blue,
 #: clear on WF's vermillion), outside WF (black, clear on the pale regions and

@@ -74,7 +74,7 @@ def test_points_are_drawn_by_membership_and_read_out(session: Session) -> None:
     assert panel.gui_readout.content == view.readout
     assert "1 of 2 points outside WF" in view.readout
     nodes = panel.nodes
-    assert set(nodes) == {"/task/points_in", "/task/points_out"}
+    assert set(nodes) == {"/task/point_halo", "/task/points_in", "/task/points_out"}
     # Sent as float32 (1e-7 relative), not viser's default float16.
     np.testing.assert_allclose(nodes["/task/points_in"].points[:, :2], [IN_WF], atol=1e-6)
     np.testing.assert_allclose(nodes["/task/points_out"].points[:, :2], [OUT_WF], atol=1e-6)
@@ -113,8 +113,11 @@ def test_a_breaking_path_is_marked(session: Session) -> None:
     assert view is not None and view.report is None  # checked in the checker process
     assert any(v["breaks"] for v in view.summary["after_failure"])
     assert len(view.drawing.breaks) > 0
-    for name in ("/task/breaks", "/task/breaks_outline"):
-        np.testing.assert_array_equal(panel.nodes[name].points, view.drawing.breaks)
+    np.testing.assert_array_equal(panel.nodes["/task/breaks"].points, view.drawing.breaks)
+    halo = panel.nodes["/task/halo"].points  # white, under every line of the task
+    assert len(halo) == sum(len(a) for a in (view.drawing.lines_in, view.drawing.lines_out)) + len(
+        view.drawing.breaks
+    )
     assert tuple(panel.nodes["/task/breaks"].colors) == gs.TASK_BREAK_RGB
     assert "locks in (" in panel.gui_readout.content
 
@@ -149,7 +152,7 @@ def test_an_incomplete_or_invalid_task_is_drawn_with_its_message(session: Sessio
     panel.add_point((0.0, 2.0))
     _settle(session)
     assert panel.gui_readout.content == gs.task_missing("area", 2)
-    assert set(panel.nodes) == {"/task/draft_points"}
+    assert set(panel.nodes) == {"/task/point_halo", "/task/draft_points"}
     for p in ((1.0, 2.5), (1.0, 2.0), (0.0, 2.5)):  # a bow tie
         panel.add_point(p)
     _settle(session)

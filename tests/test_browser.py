@@ -2,7 +2,8 @@
 
 One server and one page serve every test in this module; each test starts from
 the Fig. 1 preset. Pictures are checked on screenshot pixels, not on the DOM.
-Set ``FTWS_UPDATE_DOCS=1`` to also rewrite ``docs/gui.png`` and ``docs/inspector.png``.
+Set ``FTWS_UPDATE_DOCS=1`` to also rewrite ``docs/gui.png``, ``docs/inspector.png`` and
+``docs/gui_task.png``.
 """
 
 from __future__ import annotations
@@ -41,6 +42,7 @@ VIEWPORT = {"width": 1400, "height": 900}
 DOCS_VIEWPORT = {"width": 1800, "height": 1300}
 DOCS_PNG = Path(__file__).resolve().parents[1] / "docs" / "gui.png"
 INSPECTOR_PNG = DOCS_PNG.with_name("inspector.png")
+TASK_PNG = DOCS_PNG.with_name("gui_task.png")
 FIG1_SHARE = "WF = 9.1 % of W0"
 _BASELINE: dict[str, np.ndarray] = {}  # the Fig. 1 picture right after loading
 
@@ -552,10 +554,17 @@ def test_inspector_shows_manifolds_verdict_and_what_if(page) -> None:
 
 # -- the task folder (issue 11) ----------------------------------------------------------
 
-# The task's colours as drawn: the points are flat sprites, rendered in their exact colour
-# (measured: about 90 pixels of (86, 180, 233) a point); the tolerance stays below the
-# antialiased edge of W0 (#0072B2 over white passes near sky blue).
-TASK_IN_RGB, TASK_OUT_RGB, TASK_TOL = gs.TASK_INSIDE_RGB, gs.TASK_OUTSIDE_RGB, 12
+# The task's colours as drawn: the points are flat sprites in their exact colour (inside
+# WF black, outside red #C00000, each in a white halo), so a tight tolerance finds them
+# and leaves out WF's own colour (213, 94, 0); black ones need an exact match, apart
+# from the dark antialiased edges of the regions (measured: 375 pixels of (0, 0, 0)
+# with the five black points drawn, 2803 within 12).
+TASK_IN_RGB, TASK_OUT_RGB, TASK_TOL, TASK_IN_TOL = (
+    gs.TASK_INSIDE_RGB,
+    gs.TASK_OUTSIDE_RGB,
+    12,
+    0,
+)
 
 
 def _task_points() -> np.ndarray:
@@ -584,6 +593,11 @@ def _upload_task(page, path: Path) -> None:
 
 def test_task_loaded_drawn_read_out_and_designed_for(page, tmp_path: Path) -> None:
     base = _reset(page)
+    bad = tmp_path / "bad.csv"
+    bad.write_text("x,y\n0,2.1\nnan,1\n")
+    _upload_task(page, bad)
+    _wait_for_text(page, "Could not load bad.csv:")
+    assert "line 3: coordinates must be finite" in _task_readout(page, "Could not load bad.csv:")
     task_file = tmp_path / "task.csv"
     task_file.write_text(
         "# ftws task: points\nx,y\n" + "".join(f"{x!r},{y!r}\n" for x, y in _task_points().tolist())
@@ -592,15 +606,18 @@ def test_task_loaded_drawn_read_out_and_designed_for(page, tmp_path: Path) -> No
     _wait_for_text(page, "Loaded task.csv: points, 12 points.")
     _wait_for_text(page, "7 of 12 points outside WF")
     assert "margin -" in _task_readout(page, "7 of 12 points outside WF")
-    # Drawn: five sky-blue points in WF, seven black ones beyond it.
+    # Drawn: five black points in WF, seven red ones beyond it.
+    black = _count(base, TASK_IN_RGB, TASK_IN_TOL)
     drawn = _wait_for_picture(
         page,
         lambda img: (
-            _count(img, TASK_IN_RGB, TASK_TOL) > 40
-            and _count(img, TASK_OUT_RGB, TASK_TOL) > _count(base, TASK_OUT_RGB, TASK_TOL) + 60
+            _count(img, TASK_OUT_RGB, TASK_TOL) > 7 * 30
+            and _count(img, TASK_IN_RGB, TASK_IN_TOL) > black + 5 * 30
         ),
     )
-    blue_before = _count(drawn, TASK_IN_RGB, TASK_TOL)
+    red_before = _count(drawn, TASK_OUT_RGB, TASK_TOL)
+    if os.environ.get("FTWS_UPDATE_DOCS") == "1":
+        TASK_PNG.write_bytes(page.screenshot())
     # One generation of the search (a few seconds) puts all twelve in WF.
     page.get_by_text("Design for task", exact=True).first.click()  # open the folder
     _row(page, "Search generations").locator("input.mantine-NumberInput-input").fill("1")
@@ -613,11 +630,9 @@ def test_task_loaded_drawn_read_out_and_designed_for(page, tmp_path: Path) -> No
         "s => !document.body.innerText.includes(s)", arg=FIG1_SHARE, timeout=20_000
     )
     assert abs(_thumb_value(page, "A1 artificial", 1) - 11.0) > 5.0  # the sliders moved
-    after = _wait_for_picture(
-        page, lambda img: _count(img, TASK_IN_RGB, TASK_TOL) > 1.8 * blue_before
-    )
+    # All twelve now in WF: no red point left.
+    _wait_for_picture(page, lambda img: _count(img, TASK_OUT_RGB, TASK_TOL) < red_before / 20)
     (tmp_path / "task.png").write_bytes(page.screenshot())
-    assert _count(after, TASK_IN_RGB, TASK_TOL) > 1.8 * blue_before
     _press(page, "Clear")
     _wait_for_text(page, "No task yet.")
     _reset(page)

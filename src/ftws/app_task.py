@@ -53,22 +53,24 @@ from .taskfiles import FILE_TYPES, TASK_KINDS
 __all__ = ["TaskPanel"]
 
 #: Scene nodes of the task. Lines: name -> (colour, thickness in pixels, height step);
-#: points: name -> (colour, size in TASK_POINT_SIZE, height step); fills: name -> colour.
+#: points: name -> (colour, size in reaches, height step); fills: name -> (colour, opacity).
+#: The halos are white, under the lines and the points.
 _LINES = {
-    "/task/lines_in": (style.TASK_INSIDE_RGB, style.TASK_LINE_PX, 1),
-    "/task/lines_out": (style.TASK_OUTSIDE_RGB, style.TASK_LINE_PX, 1),
-    "/task/draft_lines": (style.TASK_DRAFT_RGB, style.TASK_LINE_PX, 1),
-    "/task/breaks_outline": (style.TASK_OUTSIDE_RGB, style.TASK_BREAK_OUTLINE_PX, 2),
+    "/task/halo": (style.TASK_HALO_RGB, style.TASK_HALO_PX, 1),
+    "/task/lines_in": (style.TASK_INSIDE_RGB, style.TASK_LINE_PX, 2),
+    "/task/lines_out": (style.TASK_OUTSIDE_RGB, style.TASK_LINE_PX, 2),
+    "/task/draft_lines": (style.TASK_DRAFT_RGB, style.TASK_LINE_PX, 2),
     "/task/breaks": (style.TASK_BREAK_RGB, style.TASK_BREAK_PX, 3),
 }
 _POINTS = {
-    "/task/points_in": (style.TASK_INSIDE_RGB, 1.0, 4),
-    "/task/points_out": (style.TASK_OUTSIDE_RGB, 1.0, 4),
-    "/task/draft_points": (style.TASK_DRAFT_RGB, 1.0, 4),
+    "/task/point_halo": (style.TASK_HALO_RGB, style.TASK_POINT_HALO_SIZE, 4),
+    "/task/points_in": (style.TASK_INSIDE_RGB, style.TASK_POINT_SIZE, 5),
+    "/task/points_out": (style.TASK_OUTSIDE_RGB, style.TASK_POINT_SIZE, 5),
+    "/task/draft_points": (style.TASK_DRAFT_RGB, style.TASK_POINT_SIZE, 5),
 }
 _FILLS = {
-    "/task/fill_in": style.TASK_INSIDE_RGB,
-    "/task/fill_out": style.TASK_OUTSIDE_RGB,
+    "/task/fill_in": (style.TASK_INSIDE_RGB, style.TASK_FILL_IN_OPACITY),
+    "/task/fill_out": (style.TASK_OUTSIDE_RGB, style.TASK_FILL_OUT_OPACITY),
 }
 
 
@@ -394,22 +396,23 @@ class TaskPanel:
         for name, (verts, faces) in (("/task/fill_in", d.fill_in), ("/task/fill_out", d.fill_out)):
             if self._unchanged(name, verts, len(faces) == 0, reach):
                 continue
+            rgb, opacity = _FILLS[name]
             self.nodes[name] = scene.add_mesh_simple(
                 name,
                 verts,
                 faces,
-                color=_FILLS[name],
-                opacity=style.TASK_FILL_OPACITY,
+                color=rgb,
+                opacity=opacity,
                 side="double",
                 cast_shadow=False,
                 receive_shadow=False,
                 position=(0.0, 0.0, z(0)),
             )
         lines = {
+            "/task/halo": np.concatenate([d.lines_in, d.lines_out, d.draft_lines, d.breaks]),
             "/task/lines_in": d.lines_in,
             "/task/lines_out": d.lines_out,
             "/task/draft_lines": d.draft_lines,
-            "/task/breaks_outline": d.breaks,
             "/task/breaks": d.breaks,
         }
         for name, segments in lines.items():
@@ -425,6 +428,7 @@ class TaskPanel:
                 position=(0.0, 0.0, z(step)),
             )
         points = {
+            "/task/point_halo": np.concatenate([d.points_in, d.points_out, d.draft_points]),
             "/task/points_in": d.points_in,
             "/task/points_out": d.points_out,
             "/task/draft_points": d.draft_points,
@@ -432,12 +436,12 @@ class TaskPanel:
         for name, pts in points.items():
             if self._unchanged(name, pts, len(pts) == 0, reach):
                 continue
-            rgb, scale, step = _POINTS[name]
+            rgb, size, step = _POINTS[name]
             self.nodes[name] = scene.add_point_cloud(
                 name,
                 pts,
                 rgb,
-                point_size=scale * style.TASK_POINT_SIZE * reach,
+                point_size=size * reach,
                 point_shape="circle",
                 point_shading="flat",
                 precision="float32",  # viser's float16 would move a point by up to 1e-3 reach

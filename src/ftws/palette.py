@@ -31,21 +31,12 @@ REGION_LABELS: dict[str, str] = {
     "W3": "W3 (joint 3 fails)",
     "WF": "WF (failure-tolerant)",
 }
-#: A task drawn over the regions: what lies in WF, what lies outside WF, where a path breaks.
+#: A task drawn over the regions: what lies in WF, what lies outside WF, where a path
+#: breaks, and (in the GUI) a task not checked yet, such as a path of one vertex.
 TASK_COLORS: dict[str, str] = {
     "inside": "#000000",
     "outside": "#C00000",
     "break": "#C00000",
-}
-
-#: A task drawn over the regions (``ftws.Task``): its parts inside WF (sky blue,
-#: clear on WF's vermillion), outside WF (black, clear on the pale regions and
-#: white), the stretches of a path that break after a failure (yellow, drawn
-#: over a black outline), and a task not checked yet (grey).
-TASK_COLORS: dict[str, str] = {
-    "inside": "#56B4E9",
-    "outside": "#000000",
-    "break": "#F0E442",
     "draft": "#777777",
 }
 

@@ -21,6 +21,7 @@ write handles. One job per module:
 - :mod:`~ftws.gui.jobs`: the Sweep and Optimise background jobs;
 - :mod:`~ftws.gui.inspection`: the point inspector's computation and rules;
 - :mod:`~ftws.gui.task`: the Task folder's draft, undo, files, check and drawing;
+- :mod:`~ftws.gui.task_worker`: the task's check in a process of its own;
 - :mod:`~ftws.gui.session`: the interface through which panels use their session.
 
 Every public name of these modules is also importable from ``ftws.gui`` itself.
@@ -173,14 +174,17 @@ from .style import (
     PIECES_COLOR,
     POSE_RGB,
     POST_RGB,
-    TASK_BREAK_OUTLINE_PX,
     TASK_BREAK_PX,
     TASK_BREAK_RGB,
     TASK_DRAFT_RGB,
-    TASK_FILL_OPACITY,
+    TASK_FILL_IN_OPACITY,
+    TASK_FILL_OUT_OPACITY,
+    TASK_HALO_PX,
+    TASK_HALO_RGB,
     TASK_INSIDE_RGB,
     TASK_LINE_PX,
     TASK_OUTSIDE_RGB,
+    TASK_POINT_HALO_SIZE,
     TASK_POINT_SIZE,
     TICK_LABEL_SCALE,
     WF_COLOR,
@@ -204,6 +208,7 @@ from .task import (
     task_file,
     task_from_upload,
 )
+from .task_worker import TaskChecker
 from .texts import (
     CANCELLING,
     CUBE_LEGEND,
@@ -440,7 +445,6 @@ __all__ = [
     "SWEEP_POINTS",
     "sweep_started",
     "SweepJob",
-    "TASK_BREAK_OUTLINE_PX",
     "TASK_BREAK_PX",
     "TASK_BREAK_RGB",
     "TASK_CHECKING",
@@ -453,8 +457,11 @@ __all__ = [
     "task_failed",
     "task_file",
     "TASK_FILE_FORMATS",
-    "TASK_FILL_OPACITY",
+    "TASK_FILL_IN_OPACITY",
+    "TASK_FILL_OUT_OPACITY",
     "task_from_upload",
+    "TASK_HALO_PX",
+    "TASK_HALO_RGB",
     "TASK_INSIDE_RGB",
     "task_invalid",
     "TASK_LINE_PX",
@@ -465,11 +472,13 @@ __all__ = [
     "TASK_NOT_OK",
     "TASK_OK",
     "TASK_OUTSIDE_RGB",
+    "TASK_POINT_HALO_SIZE",
     "TASK_POINT_SIZE",
     "task_prompt",
     "task_readout",
     "TASK_STEP",
     "TASK_Z",
+    "TaskChecker",
     "TaskCheckRequest",
     "TaskDesignOptions",
     "TaskDraft",

@@ -52,14 +52,17 @@ __all__ = [
     "PIECES_COLOR",
     "POSE_RGB",
     "POST_RGB",
-    "TASK_BREAK_OUTLINE_PX",
     "TASK_BREAK_PX",
     "TASK_BREAK_RGB",
     "TASK_DRAFT_RGB",
-    "TASK_FILL_OPACITY",
+    "TASK_FILL_IN_OPACITY",
+    "TASK_FILL_OUT_OPACITY",
+    "TASK_HALO_PX",
+    "TASK_HALO_RGB",
     "TASK_INSIDE_RGB",
     "TASK_LINE_PX",
     "TASK_OUTSIDE_RGB",
+    "TASK_POINT_HALO_SIZE",
     "TASK_POINT_SIZE",
     "TICK_LABEL_SCALE",
     "WF_COLOR",
@@ -164,20 +167,25 @@ CUBE_LABEL_SCALE = 0.9
 # -- a task drawn over the regions (ftws.app_task) ---------------------------------------
 
 #: Colours of the task's parts inside and outside WF, of a path's breaking
-#: stretches, and of a task not checked yet (from ``ftws.palette.TASK_COLORS``).
+#: stretches, and of a task not checked yet (``ftws.palette.TASK_COLORS``, as
+#: the figures of ``export.plot_task``), and of the white halo under them (the
+#: figures' halo too: it keeps a black line visible on WF's dark edge).
 TASK_INSIDE_RGB: RGB = hex_to_rgb(TASK_COLORS["inside"])
 TASK_OUTSIDE_RGB: RGB = hex_to_rgb(TASK_COLORS["outside"])
 TASK_BREAK_RGB: RGB = hex_to_rgb(TASK_COLORS["break"])
 TASK_DRAFT_RGB: RGB = hex_to_rgb(TASK_COLORS["draft"])
-#: A path's (or an area's outline) thickness, a breaking stretch's, and the
-#: black outline under a breaking stretch (pixels).
-TASK_LINE_PX = 4.0
-TASK_BREAK_PX = 6.0
-TASK_BREAK_OUTLINE_PX = 10.0
-#: Diameter of a task point (and of a path's or area's vertex), in reaches.
+TASK_HALO_RGB: RGB = (255, 255, 255)
+#: Thickness (pixels) of a path (or an area's outline), of a breaking stretch
+#: (over it, thicker), and of the halo under both.
+TASK_LINE_PX = 3.5
+TASK_BREAK_PX = 7.0
+TASK_HALO_PX = 10.0
+#: Diameter of a task point (and of a vertex) in reaches, and of its halo.
 TASK_POINT_SIZE = 0.014
-#: Opacity of an area's fills (inside and outside WF).
-TASK_FILL_OPACITY = 0.35
+TASK_POINT_HALO_SIZE = 0.021
+#: Opacity of an area's parts inside WF and outside it (the figures': 0.12, 0.55).
+TASK_FILL_IN_OPACITY = 0.15
+TASK_FILL_OUT_OPACITY = 0.5
 
 # -- the design-studies plot -----------------------------------------------------------
 

@@ -617,6 +617,11 @@ def test_task_loaded_drawn_read_out_and_designed_for(page, tmp_path: Path) -> No
     )
     red_before = _count(drawn, TASK_OUT_RGB, TASK_TOL)
     if os.environ.get("FTWS_UPDATE_DOCS") == "1":
+        notices = page.locator(".mantine-Notification-root .mantine-CloseButton-root")
+        while notices.count():  # the upload notices
+            notices.first.click()
+            page.wait_for_timeout(300)
+        page.wait_for_timeout(500)
         TASK_PNG.write_bytes(page.screenshot())
     # One generation of the search (a few seconds) puts all twelve in WF.
     page.get_by_text("Design for task", exact=True).first.click()  # open the folder

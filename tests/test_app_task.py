@@ -187,6 +187,8 @@ def test_bad_files_give_a_message_and_keep_the_task(
         f"⚠ **Could not load {name}:**"
     )
     assert message in panel.gui_note.content
+    panel.add_point(OUT_WF)  # the next edit clears the note
+    assert not panel.gui_note.visible
 
 
 def test_save_sends_files_that_load_back(session: Session) -> None:

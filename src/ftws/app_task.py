@@ -264,6 +264,7 @@ class TaskPanel:
 
     def _edit(self, draft: TaskDraft) -> None:
         self.history.edit(draft)
+        self._set_note("")  # the last note (a load, a refused file) was about an older task
         self._changed()
 
     def _changed(self) -> None:

@@ -201,6 +201,7 @@ def _drag(page, start: tuple[float, float], end: tuple[float, float], steps: int
 def _drag_range_thumb(page, label: str, thumb: int, value: float) -> None:
     """Drag thumb 0 (lo) or 1 (hi) of a multi-slider to ``value`` degrees."""
     row = _row(page, label)
+    row.scroll_into_view_if_needed()  # a press lower in the panel may have scrolled it away
     track = row.locator(".multi-slider-track-container").bounding_box()
     box = row.locator(".multi-slider-thumb").nth(thumb).bounding_box()
     lo, hi = gs.ANGLE_RANGE_DEG
@@ -313,6 +314,7 @@ def test_dragging_a_link_slider_updates_readout_and_picture(page) -> None:
     before = _reset(page)
     text_before = _readout(page)
     row = _row(page, "Link 2")
+    row.scroll_into_view_if_needed()
     thumb = row.locator("[role=slider]").bounding_box()
     track = row.locator(".mantine-Slider-track").bounding_box()
     lo, hi = gs.LINK_RANGE
@@ -580,6 +582,14 @@ def _task_points() -> np.ndarray:
     )
 
 
+def _fig1(page) -> np.ndarray:
+    """Press Fig. 1 and return the settled picture (whatever the camera: the task tests
+    compare pictures with each other, not with the module's first one)."""
+    _press(page, "Fig. 1")
+    _wait_for_text(page, FIG1_SHARE)
+    return _wait_for_stable(page, lambda img: _count(img, WF_RGB, WF_TOL) > 500)
+
+
 def _task_readout(page, text: str) -> str:
     """The task readout's whole text, found by a piece of it."""
     return page.get_by_text(text).first.locator("xpath=ancestor::div[1]").inner_text()
@@ -592,7 +602,7 @@ def _upload_task(page, path: Path) -> None:
 
 
 def test_task_loaded_drawn_read_out_and_designed_for(page, tmp_path: Path) -> None:
-    base = _reset(page)
+    base = _fig1(page)
     bad = tmp_path / "bad.csv"
     bad.write_text("x,y\n0,2.1\nnan,1\n")
     _upload_task(page, bad)
@@ -606,13 +616,15 @@ def test_task_loaded_drawn_read_out_and_designed_for(page, tmp_path: Path) -> No
     _wait_for_text(page, "Loaded task.csv: points, 12 points.")
     _wait_for_text(page, "7 of 12 points outside WF")
     assert "margin -" in _task_readout(page, "7 of 12 points outside WF")
-    # Drawn: five black points in WF, seven red ones beyond it.
+    # Drawn: five black points in WF, seven red ones beyond it (a point covers about 90
+    # pixels in the module's first view; 10 leaves room for a camera twice as far).
     black = _count(base, TASK_IN_RGB, TASK_IN_TOL)
+    assert _count(base, TASK_OUT_RGB, TASK_TOL) == 0
     drawn = _wait_for_picture(
         page,
         lambda img: (
-            _count(img, TASK_OUT_RGB, TASK_TOL) > 7 * 30
-            and _count(img, TASK_IN_RGB, TASK_IN_TOL) > black + 5 * 30
+            _count(img, TASK_OUT_RGB, TASK_TOL) > 7 * 10
+            and _count(img, TASK_IN_RGB, TASK_IN_TOL) > black + 5 * 10
         ),
     )
     red_before = _count(drawn, TASK_OUT_RGB, TASK_TOL)
@@ -640,11 +652,11 @@ def test_task_loaded_drawn_read_out_and_designed_for(page, tmp_path: Path) -> No
     (tmp_path / "task.png").write_bytes(page.screenshot())
     _press(page, "Clear")
     _wait_for_text(page, "No task yet.")
-    _reset(page)
+    _fig1(page)
 
 
 def test_task_mode_clicks_add_points_and_undo_removes_them(page) -> None:
-    _reset(page)
+    _fig1(page)
     _checkbox(page, "Add points by clicking").check()
     _wait_for_text(page, "Task mode:")
     _click_colour(page, WF_RGB, WF_TOL)  # a task point, not the inspector

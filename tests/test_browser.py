@@ -2,8 +2,8 @@
 
 One server and one page serve every test in this module; each test starts from
 the Fig. 1 preset. Pictures are checked on screenshot pixels, not on the DOM.
-Set ``FTWS_UPDATE_DOCS=1`` to also rewrite ``docs/gui.png``, ``docs/inspector.png`` and
-``docs/gui_tolerance_map.png``.
+Set ``FTWS_UPDATE_DOCS=1`` to also rewrite ``docs/gui.png``, ``docs/inspector.png``,
+``docs/gui_tolerance_map.png`` and ``docs/gui_task.png``.
 """
 
 from __future__ import annotations
@@ -45,6 +45,7 @@ DOCS_VIEWPORT = {"width": 1800, "height": 1300}
 DOCS_PNG = Path(__file__).resolve().parents[1] / "docs" / "gui.png"
 INSPECTOR_PNG = DOCS_PNG.with_name("inspector.png")
 TOLERANCE_MAP_PNG = DOCS_PNG.with_name("gui_tolerance_map.png")
+TASK_PNG = DOCS_PNG.with_name("gui_task.png")
 FIG1_SHARE = "WF = 9.1 % of W0"
 _BASELINE: dict[str, np.ndarray] = {}  # the Fig. 1 picture right after loading
 
@@ -203,6 +204,7 @@ def _drag(page, start: tuple[float, float], end: tuple[float, float], steps: int
 def _drag_range_thumb(page, label: str, thumb: int, value: float) -> None:
     """Drag thumb 0 (lo) or 1 (hi) of a multi-slider to ``value`` degrees."""
     row = _row(page, label)
+    row.scroll_into_view_if_needed()  # a press lower in the panel may have scrolled it away
     track = row.locator(".multi-slider-track-container").bounding_box()
     box = row.locator(".multi-slider-thumb").nth(thumb).bounding_box()
     lo, hi = gs.ANGLE_RANGE_DEG
@@ -315,6 +317,7 @@ def test_dragging_a_link_slider_updates_readout_and_picture(page) -> None:
     before = _reset(page)
     text_before = _readout(page)
     row = _row(page, "Link 2")
+    row.scroll_into_view_if_needed()
     thumb = row.locator("[role=slider]").bounding_box()
     track = row.locator(".mantine-Slider-track").bounding_box()
     lo, hi = gs.LINK_RANGE
@@ -676,3 +679,124 @@ def test_atlas_file_loads_and_a_chosen_cell_moves_the_sliders(page) -> None:
     heat.scroll_into_view_if_needed()
     ATLAS_PNG.write_bytes(page.screenshot())
     page.get_by_text("Atlas", exact=True).first.click()  # close the folder again
+
+
+# -- the task folder (issue 11) ----------------------------------------------------------
+
+# The task's colours as drawn: the points are flat sprites in their exact colour (inside
+# WF black, outside red #C00000, each in a white halo), so a tight tolerance finds them
+# and leaves out WF's own colour (213, 94, 0); black ones need an exact match, apart
+# from the dark antialiased edges of the regions (measured: 375 pixels of (0, 0, 0)
+# with the five black points drawn, 2803 within 12).
+TASK_IN_RGB, TASK_OUT_RGB, TASK_TOL, TASK_IN_TOL = (
+    gs.TASK_INSIDE_RGB,
+    gs.TASK_OUTSIDE_RGB,
+    12,
+    0,
+)
+
+
+def _task_points() -> np.ndarray:
+    """Five points in Fig. 1's WF and seven in W0 beyond it (x about 2.6), for one generation
+    of "Design for task" to put all twelve in WF."""
+    inside = np.radians(np.linspace(55.0, 75.0, 5))
+    outside = np.radians(np.linspace(-15.0, 15.0, 7))
+    return np.concatenate(
+        [
+            2.12 * np.stack([np.cos(inside), np.sin(inside)], axis=1),
+            2.6 * np.stack([np.cos(outside), np.sin(outside)], axis=1),
+        ]
+    )
+
+
+def _fig1(page) -> np.ndarray:
+    """Press Fig. 1 and return the settled picture (whatever the camera: the task tests
+    compare pictures with each other, not with the module's first one)."""
+    _press(page, "Fig. 1")
+    _wait_for_text(page, FIG1_SHARE)
+    return _wait_for_stable(page, lambda img: _count(img, WF_RGB, WF_TOL) > 500)
+
+
+def _task_readout(page, text: str) -> str:
+    """The task readout's whole text, found by a piece of it."""
+    return page.get_by_text(text).first.locator("xpath=ancestor::div[1]").inner_text()
+
+
+def _upload_task(page, path: Path) -> None:
+    with page.expect_file_chooser() as chooser:
+        _press(page, "Load task (CSV/GeoJSON)")
+    chooser.value.set_files(str(path))
+
+
+def test_task_loaded_drawn_read_out_and_designed_for(page, tmp_path: Path) -> None:
+    base = _fig1(page)
+    bad = tmp_path / "bad.csv"
+    bad.write_text("x,y\n0,2.1\nnan,1\n")
+    _upload_task(page, bad)
+    _wait_for_text(page, "Could not load bad.csv:")
+    assert "line 3: coordinates must be finite" in _task_readout(page, "Could not load bad.csv:")
+    task_file = tmp_path / "task.csv"
+    task_file.write_text(
+        "# ftws task: points\nx,y\n" + "".join(f"{x!r},{y!r}\n" for x, y in _task_points().tolist())
+    )
+    _upload_task(page, task_file)
+    _wait_for_text(page, "Loaded task.csv: points, 12 points.")
+    _wait_for_text(page, "7 of 12 points outside WF")
+    assert "margin -" in _task_readout(page, "7 of 12 points outside WF")
+    # Drawn: five black points in WF, seven red ones beyond it (a point covers about 90
+    # pixels in the module's first view; 10 leaves room for a camera twice as far).
+    black = _count(base, TASK_IN_RGB, TASK_IN_TOL)
+    assert _count(base, TASK_OUT_RGB, TASK_TOL) == 0
+    drawn = _wait_for_picture(
+        page,
+        lambda img: (
+            _count(img, TASK_OUT_RGB, TASK_TOL) > 7 * 10
+            and _count(img, TASK_IN_RGB, TASK_IN_TOL) > black + 5 * 10
+        ),
+    )
+    red_before = _count(drawn, TASK_OUT_RGB, TASK_TOL)
+    if os.environ.get("FTWS_UPDATE_DOCS") == "1":
+        notices = page.locator(".mantine-Notification-root .mantine-CloseButton-root")
+        while notices.count():  # the upload notices
+            notices.first.click()
+            page.wait_for_timeout(300)
+        page.wait_for_timeout(500)
+        TASK_PNG.write_bytes(page.screenshot())
+    # One generation of the search (a few seconds) puts all twelve in WF.
+    page.get_by_text("Design for task", exact=True).first.click()  # open the folder
+    _row(page, "Search generations").locator("input.mantine-NumberInput-input").fill("1")
+    page.wait_for_timeout(500)
+    _press(page, "Design for task")
+    _wait_for_text(page, "Designed for the task (", timeout_ms=180_000)
+    _wait_for_text(page, "Task ok:")
+    assert "margin +" in _task_readout(page, "Task ok:")
+    page.wait_for_function(
+        "s => !document.body.innerText.includes(s)", arg=FIG1_SHARE, timeout=20_000
+    )
+    assert abs(_thumb_value(page, "A1 artificial", 1) - 11.0) > 5.0  # the sliders moved
+    # All twelve now in WF: no red point left.
+    _wait_for_picture(page, lambda img: _count(img, TASK_OUT_RGB, TASK_TOL) < red_before / 20)
+    (tmp_path / "task.png").write_bytes(page.screenshot())
+    _press(page, "Clear")
+    _wait_for_text(page, "No task yet.")
+    _fig1(page)
+
+
+def test_task_mode_clicks_add_points_and_undo_removes_them(page) -> None:
+    _fig1(page)
+    _checkbox(page, "Add points by clicking").check()
+    _wait_for_text(page, "Task mode:")
+    _click_colour(page, WF_RGB, WF_TOL)  # a task point, not the inspector
+    _wait_for_text(page, "Task ok:")
+    assert "points, 1 point" in _task_readout(page, "Task ok:")
+    assert page.get_by_text("✓ WF in").count() == 0  # the inspector stayed shut
+    _click_colour(page, W0_ONLY_RGB, W0_ONLY_TOL)
+    _wait_for_text(page, "1 of 2 points outside WF")
+    _press(page, "Undo")
+    _wait_for_text(page, "Task ok:")
+    _checkbox(page, "Add points by clicking").uncheck()
+    page.wait_for_function(
+        "s => !document.body.innerText.includes(s)", arg="Task mode:", timeout=10_000
+    )
+    _press(page, "Clear")
+    _wait_for_text(page, "No task yet.")

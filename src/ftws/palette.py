@@ -41,11 +41,13 @@ REGION_LABELS: dict[str, str] = {
     "W3": "W3 (joint 3 fails)",
     "WF": "WF (failure-tolerant)",
 }
-#: A task drawn over the regions: what lies in WF, what lies outside WF, where a path breaks.
+#: A task drawn over the regions: what lies in WF, what lies outside WF, where a path
+#: breaks, and (in the GUI) a task not checked yet, such as a path of one vertex.
 TASK_COLORS: dict[str, str] = {
     "inside": "#000000",
     "outside": "#C00000",
     "break": "#C00000",
+    "draft": "#777777",
 }
 
 assert tuple(REGION_COLORS) == REGION_NAMES == tuple(REGION_LABELS)

@@ -17,6 +17,7 @@ PANELS = [
     SRC / "app_inspector.py",
     SRC / "app_scene.py",
     SRC / "app_atlas.py",
+    SRC / "app_task.py",
 ]
 
 

@@ -13,7 +13,13 @@ import math
 from dataclasses import dataclass
 
 from ..names import FAILURE_TOLERANT, PRE_FAILURE, REGION_NAMES
-from ..palette import CANDIDATE_COLOR, REGION_COLORS, TOLERANCE_EDGE_COLOR, WF_COLOR
+from ..palette import (
+    CANDIDATE_COLOR,
+    REGION_COLORS,
+    TASK_COLORS,
+    TOLERANCE_EDGE_COLOR,
+    WF_COLOR,
+)
 
 __all__ = [
     "AMBIENT_INTENSITY",
@@ -56,6 +62,18 @@ __all__ = [
     "PIECES_COLOR",
     "POSE_RGB",
     "POST_RGB",
+    "TASK_BREAK_PX",
+    "TASK_BREAK_RGB",
+    "TASK_DRAFT_RGB",
+    "TASK_FILL_IN_OPACITY",
+    "TASK_FILL_OUT_OPACITY",
+    "TASK_HALO_PX",
+    "TASK_HALO_RGB",
+    "TASK_INSIDE_RGB",
+    "TASK_LINE_PX",
+    "TASK_OUTSIDE_RGB",
+    "TASK_POINT_HALO_SIZE",
+    "TASK_POINT_SIZE",
     "TICK_LABEL_SCALE",
     "TOLERANCE_LAYER",
     "TOLERANCE_STYLE",
@@ -168,6 +186,29 @@ BAR_TRACK_COLOR = "#e6e6e6"
 BAR_COVERED_COLOR = "#2ca02c"
 BAR_UNCOVERED_COLOR = "#d62728"
 BAR_OUTLINE_COLOR = "#222222"
+
+# -- a task drawn over the regions (ftws.app_task) ---------------------------------------
+
+#: Colours of the task's parts inside and outside WF, of a path's breaking
+#: stretches, and of a task not checked yet (``ftws.palette.TASK_COLORS``, as
+#: the figures of ``export.plot_task``), and of the white halo under them (the
+#: figures' halo too: it keeps a black line visible on WF's dark edge).
+TASK_INSIDE_RGB: RGB = hex_to_rgb(TASK_COLORS["inside"])
+TASK_OUTSIDE_RGB: RGB = hex_to_rgb(TASK_COLORS["outside"])
+TASK_BREAK_RGB: RGB = hex_to_rgb(TASK_COLORS["break"])
+TASK_DRAFT_RGB: RGB = hex_to_rgb(TASK_COLORS["draft"])
+TASK_HALO_RGB: RGB = (255, 255, 255)
+#: Thickness (pixels) of a path (or an area's outline), of a breaking stretch
+#: (over it, thicker), and of the halo under both.
+TASK_LINE_PX = 3.5
+TASK_BREAK_PX = 7.0
+TASK_HALO_PX = 10.0
+#: Diameter of a task point (and of a vertex) in reaches, and of its halo.
+TASK_POINT_SIZE = 0.014
+TASK_POINT_HALO_SIZE = 0.021
+#: Opacity of an area's parts inside WF and outside it (the figures': 0.12, 0.55).
+TASK_FILL_IN_OPACITY = 0.15
+TASK_FILL_OUT_OPACITY = 0.5
 
 # -- the design-studies plot -----------------------------------------------------------
 

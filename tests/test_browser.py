@@ -353,11 +353,14 @@ def test_layers_updated_in_place_draw_like_new_ones(page) -> None:
         )
         _press(tab, "Fig. 2(b)")  # back to l2 = 2, A3 = +-90 deg
         _wait_for_text(tab, "split into 2 pieces")
-        img = _reset(tab)
+        _reset(tab)
+        # Identical scenes render identically; 0.1 % leaves room for antialiasing noise.
+        # On a loaded machine the last layers (and the grid, which follows the reach)
+        # can arrive after two equal screenshots: wait for the picture to settle on
+        # the reference, which it never does if an in-place update draws otherwise.
+        _wait_for_picture(tab, lambda img: _changed_fraction(reference, img) < 0.001)
     finally:
         tab.close()
-    # Identical scenes render identically; 0.1 % leaves room for antialiasing noise.
-    assert _changed_fraction(reference, img) < 0.001
 
 
 def test_physical_limits_checkbox_reveals_range_and_clamps(page) -> None:
@@ -483,6 +486,11 @@ def _checkbox(page, label: str):
 
 def test_wf_area_plot_fills_while_dragging_and_sweeps(page) -> None:
     _reset(page)
+    # An earlier test may have left the chart on another parameter (a link drag): the
+    # first A3 move switches the curve to A3, which starts again from one point.
+    _drag_range_thumb(page, "A3 artificial", 1, 135.0)
+    _wait_for_text(page, "WF area against A3")
+    page.wait_for_timeout(500)
     start = _chart_points(page)
     assert start >= 1
     _drag_range_thumb(page, "A3 artificial", 1, 120.0)

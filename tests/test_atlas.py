@@ -143,6 +143,9 @@ def test_best_grid_and_cell_at(sequential: Atlas) -> None:
     for c in a.cells:
         assert grid[c.index] == c.area
     assert np.array_equal(a.grid("pieces"), np.ones((3, 3)))
+    # For the WF objective the score is WF's area.
+    assert a.objective == "WF" and a.failure_probability is None
+    assert np.array_equal(a.grid("score"), grid) and all(c.score == c.area for c in a.cells)
     # A point picks the cell of the heat-map square it lies in: squares reach half
     # a step (0.375) beyond the outer values.
     assert a.cell_at(1.2, 0.6) is a.cell(1, 0)
@@ -151,7 +154,7 @@ def test_best_grid_and_cell_at(sequential: Atlas) -> None:
     assert a.cell_at(1.0, 2.4) is None
     with pytest.raises(ValueError, match=r"l2_ratio must be a finite number, got nan"):
         a.cell_at(math.nan, 1.0)
-    with pytest.raises(ValueError, match=r"grid name must be one of area, pieces"):
+    with pytest.raises(ValueError, match=r"grid name must be one of area, score, pieces"):
         a.grid("volume")
 
 
@@ -422,7 +425,7 @@ def test_heat_map_hatches_split_cells_and_greys_failed_ones(sequential: Atlas) -
         (dict(l2_ratio=(1, 2)), ValueError, r"l2_ratio must be \(lo, hi, n\), got \(1, 2\)"),
         (dict(l2_ratio="1 2 3"), ValueError, r"l2_ratio must be \(lo, hi, n\)"),
         (dict(l2_ratio=(1, math.inf, 3)), ValueError, r"l2_ratio hi must be a finite number"),
-        (dict(objective="W0"), ValueError, r"objective must be one of WF; got 'W0'"),
+        (dict(objective="W0"), ValueError, r"objective must be one of WF, expected; got 'W0'"),
         (dict(seed=-1), ValueError, r"seed must be an integer >= 0, got -1"),
         (dict(workers=0), ValueError, r"workers must be None or an integer >= 1, got 0"),
         (dict(connect_timeout=0), ValueError, r"connect_timeout must be positive, got 0.0"),

@@ -3,12 +3,16 @@
 :func:`atlas` runs one :func:`ftws.optimize` per cell of a grid of
 proportions ``(l2/l1, l3/l1)``, with the links scaled to a fixed total
 length, and returns an :class:`Atlas`: per cell (:class:`AtlasCell`) the
-best artificial limits, WF's area and pieces, whether the search succeeded,
-its cost. :func:`atlas_figure` draws the heat map. The cells run on a local
-process pool (default), on any :class:`concurrent.futures.Executor`, or on a
-Dask ``distributed`` cluster (optional extra ``ftws[distributed]``, imported
-only when a scheduler address or a client is given); :mod:`ftws.atlas_run`
-runs them, resumes a file and survives faults.
+best artificial limits, WF's area and pieces, the objective's ``score``,
+whether the search succeeded, its cost. The objective is WF's area
+(``objective="WF"``) or the expected area that survives one failure
+(``objective="expected"`` with ``failure_probability``), as in
+:func:`ftws.optimize`. :func:`atlas_figure` draws the heat map of the score.
+The cells run on a local process pool (default), on any
+:class:`concurrent.futures.Executor`, or on a Dask ``distributed`` cluster
+(optional extra ``ftws[distributed]``, imported only when a scheduler address
+or a client is given); :mod:`ftws.atlas_run` runs them, resumes a file and
+survives faults.
 
 **Determinism.** Cell ``(i, j)`` (``i`` indexes ``l2/l1``, ``j`` indexes
 ``l3/l1``) starts its search from the optima of its finished neighbours
@@ -45,6 +49,7 @@ from .atlas_run import (
     ATLAS_FORMAT,
     DEFAULT_CONNECT_TIMEOUT,
     FAULT_ENV,
+    HEADER_DEFAULTS,
     AtlasCell,
     AtlasFile,
     CellRunner,
@@ -55,7 +60,9 @@ from .atlas_run import (
     run_cells,
     warm_start_neighbours,
 )
+from .objectives import OBJECTIVES
 from .optimizer import DEFAULT_MAXITER, DEFAULT_POLISH_EVALS, DEFAULT_POPSIZE, optimize
+from .probabilities import check_failure_probability
 from .robot import N_JOINTS
 from .workspace import Workspace, compute
 
@@ -74,8 +81,9 @@ __all__ = [
     "atlas_figure",
 ]
 
-#: Objectives an atlas can maximise (the area of this region).
-OBJECTIVES = ("WF",)
+# The objectives an atlas maximises are optimize's named ones (OBJECTIVES, imported
+# above): "WF" and "expected". What their scores are called in figures and texts:
+_SCORE_LABELS = {"WF": "WF area", "expected": "expected area"}
 
 # Heat map: colour of failed and unfinished cells, and of the optimum's star;
 # atlases up to this many values per axis get each cell's area printed in it.
@@ -90,7 +98,7 @@ Index = tuple[int, int]
 # -- the record -------------------------------------------------------------------
 @dataclass(frozen=True, eq=False)
 class Atlas:
-    """The best WF design per pair of link proportions, from :func:`atlas`.
+    """The best design per pair of link proportions, from :func:`atlas`.
 
     Attributes
     ----------
@@ -105,11 +113,15 @@ class Atlas:
     symmetric, connected : bool
         The search options of :func:`ftws.optimize`.
     objective : str
-        The region whose area is maximised (``"WF"``).
+        What each cell's search maximised, as in :func:`ftws.optimize`:
+        ``"WF"`` (WF's area) or ``"expected"`` (the expected area that
+        survives one failure); a file without it is ``"WF"``.
     seed, maxiter, popsize, polish_evals : int
         The search settings (``seed`` of the whole atlas).
     warm_start : bool
         Whether each cell started from its neighbours' optima.
+    failure_probability : tuple of 3 floats, or None
+        ``p_i`` per joint for ``objective="expected"`` (checked); None for ``"WF"``.
     cells : tuple of AtlasCell
         The finished cells, sorted by index; fewer than ``n2 * n3`` when the
         run was stopped or is still being resumed (see :attr:`complete`).
@@ -128,6 +140,7 @@ class Atlas:
     popsize: int
     polish_evals: int
     warm_start: bool = True
+    failure_probability: tuple[float, float, float] | None = None
     cells: tuple[AtlasCell, ...] = field(default=())
 
     # -- the grid --
@@ -163,12 +176,20 @@ class Atlas:
                 return c
         return None
 
+    @property
+    def score_label(self) -> str:
+        """What the cells' ``score`` is, in words: ``"WF area"`` or ``"expected area"``."""
+        return _SCORE_LABELS.get(self.objective, self.objective)
+
     def best(self) -> AtlasCell | None:
-        """The successful cell with the largest area (the first by index on ties), or None."""
+        """The successful cell with the largest score (the first by index on ties), or None.
+
+        The score is the objective's value: WF's area for ``"WF"``.
+        """
         found = [c for c in self.cells if c.success and not c.failed]
         if not found:
             return None
-        return max(found, key=lambda c: (c.area, -c.index[0], -c.index[1]))
+        return max(found, key=lambda c: (c.score, -c.index[0], -c.index[1]))
 
     def cell_at(self, l2_ratio: float, l3_ratio: float) -> AtlasCell | None:
         """The cell whose heat-map square holds the point ``(l2_ratio, l3_ratio)``.
@@ -206,14 +227,15 @@ class Atlas:
         Parameters
         ----------
         name : str
-            ``"area"``, ``"pieces"``, ``"success"``, ``"evaluations"`` or
-            ``"seconds"``.
+            ``"area"`` (WF's), ``"score"`` (the objective's), ``"pieces"``,
+            ``"success"``, ``"evaluations"`` or ``"seconds"``.
 
         Returns
         -------
         ndarray, shape (n2, n3)
             Indexed ``[i, j]`` like the cells; NaN where a cell is not
-            finished, and for ``"area"`` and ``"pieces"`` where it failed.
+            finished, and for ``"area"``, ``"score"`` and ``"pieces"`` where
+            it failed.
 
         Examples
         --------
@@ -224,14 +246,14 @@ class Atlas:
         >>> a.grid("colour")  # doctest: +ELLIPSIS
         Traceback (most recent call last):
         ...
-        ValueError: grid name must be one of area, pieces, ..., seconds; got 'colour'
+        ValueError: grid name must be one of area, score, ..., seconds; got 'colour'
         """
-        names = ("area", "pieces", "success", "evaluations", "seconds")
+        names = ("area", "score", "pieces", "success", "evaluations", "seconds")
         if name not in names:
             raise ValueError(f"grid name must be one of {', '.join(names)}; got {name!r}")
         out = np.full(self.shape, np.nan)
         for c in self.cells:
-            if c.failed and name in ("area", "pieces"):
+            if c.failed and name in ("area", "score", "pieces"):
                 continue
             out[c.index] = float(getattr(c, name))
         return out
@@ -249,7 +271,7 @@ class Atlas:
         return compute(cell.links, cell.artificial, self.physical, self.failures)
 
     def figure(self, *, title: str | None = None) -> Figure:
-        """The heat map of the best WF area; see :func:`atlas_figure`."""
+        """The heat map of the best score; see :func:`atlas_figure`."""
         return atlas_figure(self, title=title)
 
     # -- plain data --
@@ -272,6 +294,9 @@ class Atlas:
             "popsize": self.popsize,
             "polish_evals": self.polish_evals,
             "warm_start": self.warm_start,
+            "failure_probability": None
+            if self.failure_probability is None
+            else list(self.failure_probability),
         }
 
     def to_json(self) -> str:
@@ -282,7 +307,8 @@ class Atlas:
     def from_json(cls, text: str) -> Atlas:
         """Read :meth:`to_json`'s document.
 
-        Missing search settings take :func:`atlas`'s defaults.
+        Missing search settings take :func:`atlas`'s defaults (a document
+        without ``"objective"`` is a WF atlas, without probabilities).
 
         Raises
         ------
@@ -342,7 +368,8 @@ class Atlas:
         """
         fields = ["i", "j", "l2_ratio", "l3_ratio", "l1", "l2", "l3"]
         fields += [f"A{k}_{end}" for k in range(1, N_JOINTS + 1) for end in ("lo", "hi")]
-        fields += ["area", "pieces", "success", "evaluations", "seconds", "seed", "error"]
+        fields += ["area", "score", "pieces", "success", "evaluations", "seconds", "seed"]
+        fields += ["error"]
         buffer = io.StringIO()
         writer = csv.writer(buffer, lineterminator="\n")
         writer.writerow(fields)
@@ -360,6 +387,7 @@ class Atlas:
                     *(repr(v) for v in c.links),
                     *(repr(v) if isinstance(v, float) else v for v in limits),
                     "" if c.failed else repr(c.area),
+                    "" if c.failed else repr(c.score),
                     c.pieces,
                     int(c.success),
                     c.evaluations,
@@ -434,6 +462,7 @@ def _cell_seed(seed: int, index: Index) -> int:
 def _atlas_from_header(header: Mapping[str, Any], cells: Sequence[AtlasCell]) -> Atlas:
     try:
         physical = header.get("physical")
+        probability = header.get("failure_probability", HEADER_DEFAULTS["failure_probability"])
         l2 = _check_ratio(list(header["l2_ratio"]), "l2_ratio")
         l3 = _check_ratio(list(header["l3_ratio"]), "l3_ratio")
         out = Atlas(
@@ -446,12 +475,15 @@ def _atlas_from_header(header: Mapping[str, Any], cells: Sequence[AtlasCell]) ->
             else tuple(None if p is None else (float(p[0]), float(p[1])) for p in physical),  # type: ignore[arg-type]
             symmetric=bool(header.get("symmetric", True)),
             connected=bool(header.get("connected", True)),
-            objective=str(header.get("objective", "WF")),
+            objective=str(header.get("objective", HEADER_DEFAULTS["objective"])),
             seed=int(header.get("seed", 0)),
             maxiter=int(header.get("maxiter", DEFAULT_MAXITER)),
             popsize=int(header.get("popsize", DEFAULT_POPSIZE)),
             polish_evals=int(header.get("polish_evals", DEFAULT_POLISH_EVALS)),
             warm_start=bool(header.get("warm_start", True)),
+            failure_probability=None
+            if probability is None
+            else (float(probability[0]), float(probability[1]), float(probability[2])),
         )
     except (KeyError, TypeError, IndexError) as exc:
         raise ValueError(f"malformed atlas header {dict(header)!r}: {exc!r}") from None
@@ -480,6 +512,7 @@ def atlas(
     out: str | os.PathLike[str] | None = None,
     progress: Progress | None = None,
     *,
+    failure_probability: Sequence[float] | None = None,
     maxiter: int = DEFAULT_MAXITER,
     popsize: int = DEFAULT_POPSIZE,
     polish_evals: int = DEFAULT_POLISH_EVALS,
@@ -488,7 +521,8 @@ def atlas(
 ) -> Atlas:
     """Optimise the artificial limits over a grid of link proportions at a fixed total length.
 
-    Cell ``(i, j)`` is one :func:`ftws.optimize` of the links
+    Cell ``(i, j)`` is one :func:`ftws.optimize` (with this ``objective`` and
+    ``failure_probability``) of the links
     ``total_length * (1, r2, r3) / (1 + r2 + r3)`` with ``r2`` the ``i``-th
     value of ``l2_ratio`` and ``r3`` the ``j``-th of ``l3_ratio``, warm-started
     from the optima of cells ``(i - 1, j)`` and ``(i, j - 1)``, with a seed
@@ -505,8 +539,13 @@ def atlas(
         to ``hi`` (positive; ``n = 1`` with ``lo == hi`` for one value).
     failures, physical, symmetric, connected
         As in :func:`ftws.optimize` (physical limits in degrees).
-    objective : str
-        The region whose area is maximised; only ``"WF"`` for now.
+    objective : {"WF", "expected"}
+        What each cell maximises, as in :func:`ftws.optimize`: ``"WF"``,
+        WF's exact area; ``"expected"``, the expected area that stays
+        reachable after one joint of F fails, ``sum_i w_i area(W0 & W_i)``
+        (``ws.expected_area(failure_probability)``), which needs
+        ``failure_probability``. Every cell records WF's ``area`` and the
+        objective's ``score`` (equal for ``"WF"``).
     seed : int
         Seed of the whole atlas, ``>= 0``.
     executor : None, Executor, str or distributed.Client
@@ -524,11 +563,15 @@ def atlas(
     out : path, optional
         JSON-lines file the cells are appended to as they finish; an
         existing file of the same atlas is resumed.
-    progress : callable(done, total, best_area), optional
+    progress : callable(done, total, best_score), optional
         Called at the start (``done`` counts the cells already in ``out``)
-        and after every finished cell, with the best successful area so far
-        (None before any). Returning ``False`` stops the run: no new cell
+        and after every finished cell, with the best successful score so far
+        (WF's area for ``"WF"``; None before any). Returning ``False`` stops the run: no new cell
         starts, the running ones are finished and recorded.
+    failure_probability : sequence of 3 floats, optional
+        ``p_i`` per joint, in ``[0, 1]``, for ``objective="expected"`` only;
+        checked as :func:`ftws.optimize` checks it (the same messages), and
+        kept in the file's header.
     maxiter, popsize, polish_evals : int
         The search settings of every cell (:func:`ftws.optimize`); small
         values give a quick, coarse atlas.
@@ -550,9 +593,13 @@ def atlas(
     ------
     ValueError
         For a non-positive ``total_length``, malformed ratios (``n < 1``,
-        ratios ``<= 0``, ``lo > hi``), an unknown ``objective``, a bad
-        ``seed`` or ``workers``, any input :func:`ftws.optimize` refuses, a
-        malformed scheduler address, or an ``out`` file of another atlas.
+        ratios ``<= 0``, ``lo > hi``), an unknown ``objective``,
+        ``"expected"`` without ``failure_probability`` (or probabilities
+        with ``"WF"``), bad probabilities (negative, NaN, above 1, all zero
+        over F, not one per joint), a bad ``seed`` or ``workers``, any input
+        :func:`ftws.optimize` refuses, a malformed scheduler address, or an
+        ``out`` file of another atlas (another objective or probabilities
+        included: the message names the field).
     ConnectionError
         When no Dask scheduler answers at the address within ``connect_timeout``.
     ImportError
@@ -568,6 +615,12 @@ def atlas(
     ...               polish_evals=0)
     >>> a.cells[0].links, a.complete
     ((1.0, 1.0, 1.0), True)
+    >>> with ThreadPoolExecutor(1) as pool:  # the expected surviving area instead of WF's
+    ...     e = atlas(3.0, (1, 1, 1), (1, 1, 1), objective="expected",
+    ...               failure_probability=(0.5, 0.3, 0.2), executor=pool, maxiter=0, popsize=2,
+    ...               polish_evals=0)
+    >>> e.objective, e.cells[0].score >= e.cells[0].area  # WF lies in every W0 & W_i
+    ('expected', True)
     >>> atlas(3.0, l2_ratio=(0.3, 3.0, 0))
     Traceback (most recent call last):
     ...
@@ -578,7 +631,7 @@ def atlas(
         raise ValueError(f"total_length must be positive, got {total!r}")
     l2 = _check_ratio(l2_ratio, "l2_ratio")
     l3 = _check_ratio(l3_ratio, "l3_ratio")
-    if objective not in OBJECTIVES:
+    if not isinstance(objective, str) or objective not in OBJECTIVES:
         raise ValueError(f"objective must be one of {', '.join(OBJECTIVES)}; got {objective!r}")
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
         raise ValueError(f"seed must be an integer >= 0, got {seed!r}")
@@ -590,7 +643,7 @@ def atlas(
     if timeout <= 0.0:
         raise ValueError(f"connect_timeout must be positive, got {timeout!r}")
     if progress is not None and not callable(progress):
-        raise ValueError(f"progress must be callable(done, total, best_area), got {progress!r}")
+        raise ValueError(f"progress must be callable(done, total, best_score), got {progress!r}")
     # Check the rest exactly as every cell will: optimize the first cell's robot,
     # stopping at its first evaluation (its checks all come before it).
     probe = optimize(
@@ -603,6 +656,13 @@ def atlas(
         popsize=popsize,
         polish_evals=polish_evals,
         progress=lambda fraction, best: False,
+        objective=objective,
+        failure_probability=failure_probability,
+    )
+    probability = (
+        None
+        if failure_probability is None
+        else check_failure_probability(failure_probability, probe.failures)
     )
     spec = Atlas(
         total_length=total,
@@ -618,6 +678,7 @@ def atlas(
         popsize=int(popsize),
         polish_evals=int(polish_evals),
         warm_start=bool(warm_start),
+        failure_probability=probability,
     )
     l2s, l3s = spec.l2_values, spec.l3_values
 
@@ -639,6 +700,8 @@ def atlas(
             initial=tuple(c.artificial for c in starts if c.artificial is not None),
             started_from=tuple(c.index for c in starts),
             attempt=attempt,
+            objective=spec.objective,
+            failure_probability=spec.failure_probability,
         )
 
     file = None if out is None else AtlasFile(Path(out), spec.params())
@@ -670,18 +733,21 @@ def _edges(values: Sequence[float]) -> npt.NDArray[np.float64]:
 
 
 def atlas_figure(atlas: Atlas, *, title: str | None = None, ax: Axes | None = None) -> Figure:
-    """Heat map of the best WF area over ``(l2/l1, l3/l1)``, the optimum marked.
+    """Heat map of the best score over ``(l2/l1, l3/l1)``, the optimum marked.
 
-    Cells whose best design has WF in several pieces (an unsuccessful search
-    with ``connected``, or any split WF without it) are hatched; failed and
-    unfinished cells are grey.
+    The colours are the objective's value (``AtlasCell.score``: WF's area
+    for ``"WF"``, the expected surviving area for ``"expected"``), and the
+    colour bar and the title say which. Cells whose best design has WF in
+    several pieces (an unsuccessful search with ``connected``, or any split WF
+    without it) are hatched; failed and unfinished cells are grey.
 
     Parameters
     ----------
     atlas : Atlas
         The atlas to draw.
     title : str, optional
-        Figure title; by default it names the total length and the failure set.
+        Figure title; by default it names the objective, the total length,
+        the failure set and the failure probabilities.
     ax : matplotlib Axes, optional
         Draw into these axes instead of a new figure.
 
@@ -707,12 +773,12 @@ def atlas_figure(atlas: Atlas, *, title: str | None = None, ax: Axes | None = No
     else:
         fig = ax.figure  # type: ignore[assignment]
     x_edges, y_edges = _edges(atlas.l2_values), _edges(atlas.l3_values)
-    area = np.ma.masked_invalid(atlas.grid("area"))
+    score = np.ma.masked_invalid(atlas.grid("score"))
     import matplotlib as mpl
 
     cmap = mpl.colormaps["viridis"].with_extremes(bad=_GREY)
-    mesh = ax.pcolormesh(x_edges, y_edges, area.T, cmap=cmap, shading="flat")
-    fig.colorbar(mesh, ax=ax, label=f"best {atlas.objective} area")
+    mesh = ax.pcolormesh(x_edges, y_edges, score.T, cmap=cmap, shading="flat")
+    fig.colorbar(mesh, ax=ax, label=f"best {atlas.score_label}")
     handles: list[Any] = []
     split = False
     for c in atlas.cells:
@@ -744,7 +810,7 @@ def atlas_figure(atlas: Atlas, *, title: str | None = None, ax: Axes | None = No
             color=_BEST_COLOR,
             markeredgecolor="black",
             linestyle="none",
-            label=f"best: {best.area:.4g} at ({best.l2_ratio:.3g}, {best.l3_ratio:.3g})",
+            label=f"best: {best.score:.4g} at ({best.l2_ratio:.3g}, {best.l3_ratio:.3g})",
         )
         handles.append(marker)
     ax.set_xlabel("l2 / l1")
@@ -752,7 +818,7 @@ def atlas_figure(atlas: Atlas, *, title: str | None = None, ax: Axes | None = No
     ax.set_xlim(x_edges[0], x_edges[-1])
     ax.set_ylim(y_edges[0], y_edges[-1])
     n2, n3 = atlas.shape
-    raw = atlas.grid("area")
+    raw = atlas.grid("score")
     finite = raw[np.isfinite(raw)]
     lo, hi = (float(finite.min()), float(finite.max())) if finite.size else (0.0, 0.0)
 
@@ -760,15 +826,15 @@ def atlas_figure(atlas: Atlas, *, title: str | None = None, ax: Axes | None = No
         return (value - lo) / (hi - lo) if hi > lo else 0.0
 
     if n2 <= _MAX_LABELLED and n3 <= _MAX_LABELLED:
-        # Small atlases: print each cell's area in its square, readable on any colour.
+        # Small atlases: print each cell's score in its square, readable on any colour.
         for c in atlas.cells:
-            if c.failed or c is best:  # the star and the legend give the best one's area
+            if c.failed or c is best:  # the star and the legend give the best one's score
                 continue
-            light = shade(c.area) > 0.6  # viridis is light at the top
+            light = shade(c.score) > 0.6  # viridis is light at the top
             ax.text(
                 c.l2_ratio,
                 c.l3_ratio,
-                f"{c.area:.3g}",
+                f"{c.score:.3g}",
                 ha="center",
                 va="center",
                 fontsize="x-small",
@@ -786,9 +852,10 @@ def atlas_figure(atlas: Atlas, *, title: str | None = None, ax: Axes | None = No
         )
     if title is None:
         fails = ", ".join(str(k) for k in atlas.failures)
-        title = (
-            f"Best {atlas.objective} area, l1 + l2 + l3 = {atlas.total_length:g}, F = {{{fails}}}"
-        )
+        title = f"Best {atlas.score_label}, l1 + l2 + l3 = {atlas.total_length:g}, F = {{{fails}}}"
+        if atlas.failure_probability is not None:
+            p = ", ".join(f"{v:g}" for v in atlas.failure_probability)
+            title += f"\nfailure probabilities p = ({p})"
     ax.set_title(title, fontsize="medium")
     fig.tight_layout()
     return fig

@@ -4,7 +4,10 @@
 runs :func:`ftws.atlas` on a local process pool (``--workers N``, default the
 CPU count) or on a Dask cluster (``--scheduler tcp://HOST:8786``), appending
 every finished cell to ``--out``; running the same command again resumes it.
-On a terminal a progress bar on stderr shows the cells done, the best WF so
+``--objective expected --failure-probability P1 P2 P3`` maximises the expected
+surviving area instead of WF's (the options and checks of ``ftws optimize``;
+``--failure-rates`` with ``--mission-time`` become ``p_i = 1 - exp(-rate_i T)``).
+On a terminal a progress bar on stderr shows the cells done, the best score so
 far and the time left. ``--png``/``--svg`` write the heat map, ``--csv`` the
 cells, ``--json`` prints a summary as JSON.
 
@@ -28,8 +31,9 @@ from typing import TextIO
 
 from .atlas import Atlas, AtlasCell, atlas, atlas_figure
 from .atlas_run import DEFAULT_CONNECT_TIMEOUT
-from .cli_common import physical_from_tokens
+from .cli_common import add_objective_arguments, objective_kwargs, physical_from_tokens
 from .optimizer import DEFAULT_MAXITER, DEFAULT_POLISH_EVALS, DEFAULT_POPSIZE
+from .probabilities import probability_from_rates
 
 __all__ = ["AtlasProgressBar", "add_atlas_arguments", "format_duration", "run_atlas"]
 
@@ -61,7 +65,7 @@ def format_duration(seconds: float) -> str:
 
 
 class AtlasProgressBar:
-    r"""A one-line progress bar for :func:`ftws.atlas`: cells done, best WF so far, time left.
+    r"""A one-line progress bar for :func:`ftws.atlas`: cells done, best score so far, time left.
 
     The time left extrapolates the cells finished since the first call (a
     resumed run's cells do not count as fast ones).
@@ -74,6 +78,8 @@ class AtlasProgressBar:
         Number of cells of the bar.
     clock : callable() -> float
         Seconds, for the time left (``time.monotonic``).
+    label : str
+        What the score is: ``"WF"`` (the default) or ``"expected area"``.
 
     Examples
     --------
@@ -87,15 +93,20 @@ class AtlasProgressBar:
     """
 
     def __init__(
-        self, stream: TextIO, width: int = 30, clock: Callable[[], float] = time.monotonic
+        self,
+        stream: TextIO,
+        width: int = 30,
+        clock: Callable[[], float] = time.monotonic,
+        label: str = "WF",
     ) -> None:
         self.stream = stream
         self.width = width
         self.clock = clock
+        self.label = label
         self._start: tuple[int, float] | None = None
         self._drawn = False
 
-    def __call__(self, done: int, total: int, best_area: float | None) -> None:
+    def __call__(self, done: int, total: int, best_score: float | None) -> None:
         """Redraw the bar with ``done`` of ``total`` cells finished."""
         now = self.clock()
         if self._start is None:
@@ -106,11 +117,11 @@ class AtlasProgressBar:
         left = math.nan
         if done > first and now > t0:
             left = (total - done) * (now - t0) / (done - first)
-        best = "--" if best_area is None else f"{best_area:.4g}"
+        best = "--" if best_score is None else f"{best_score:.4g}"
         digits = len(str(total))
         line = (
             f"[{'#' * filled}{' ' * (self.width - filled)}] {done:>{digits}}/{total} cells  "
-            f"best WF {best}  left {format_duration(left)}"
+            f"best {self.label} {best}  left {format_duration(left)}"
         )
         self.stream.write("\r" + line)
         self.stream.flush()
@@ -209,6 +220,7 @@ def add_atlas_arguments(parser: argparse.ArgumentParser) -> None:
         help="independent cells (default: each cell starts from its neighbours' optima, so "
         "about n/2 cells run at once; use this on a cluster with more workers)",
     )
+    add_objective_arguments(parser)
     parser.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
     parser.add_argument(
         "--maxiter",
@@ -251,6 +263,10 @@ def _summary(result: Atlas, computed: int, seconds: float) -> dict[str, object]:
     n2, n3 = result.shape
     return {
         "shape": [n2, n3],
+        "objective": result.objective,
+        "failure_probability": None
+        if result.failure_probability is None
+        else list(result.failure_probability),
         "cells": len(result.cells),
         "computed": computed,
         "read": len(result.cells) - computed,
@@ -274,7 +290,12 @@ def run_atlas(args: argparse.Namespace) -> int:
     if args.n < 1:
         raise ValueError(f"--n must be an integer >= 1, got {args.n}")
     physical = physical_from_tokens(args.physical)
-    bar = AtlasProgressBar(sys.stderr) if sys.stderr.isatty() else None
+    goal = objective_kwargs(args, args.failures)
+    rates, mission_time = goal.pop("failure_rates", None), goal.pop("mission_time", None)
+    if rates is not None:  # an atlas keeps probabilities: p_i = 1 - exp(-rate_i T)
+        goal["failure_probability"] = probability_from_rates(rates, mission_time)
+    label = "WF" if args.objective == "WF" else "expected area"
+    bar = AtlasProgressBar(sys.stderr, label=label) if sys.stderr.isatty() else None
     counts: list[int] = []  # cells done at each progress call
 
     def progress(done: int, total: int, best: float | None) -> None:
@@ -292,6 +313,7 @@ def run_atlas(args: argparse.Namespace) -> int:
             physical,
             symmetric=not args.asymmetric,
             connected=not args.allow_split,
+            **goal,
             seed=args.seed,
             executor=args.scheduler,
             workers=args.workers,
@@ -363,13 +385,18 @@ def _report(result: Atlas, computed: int, seconds: float, written: list[str]) ->
         f"{len(result.cells)} done, {len(failed)} failed"
         + (f", {unsuccessful} without a single-piece WF" if unsuccessful else "")
     ]
+    if result.failure_probability is not None:
+        p = ", ".join(f"{v:g}" for v in result.failure_probability)
+        lines.append(f"objective: {result.score_label}, failure probabilities p = ({p})")
     best = result.best()
     if best is None:
         lines.append("no cell found an acceptable design")
     else:
+        found = f"WF area {best.area:.6f} in {best.pieces} piece(s)"
+        if result.objective != "WF":
+            found = f"{result.score_label} {best.score:.6f} ({found})"
         lines += [
-            f"best WF area {best.area:.6f} in {best.pieces} piece(s) at "
-            f"l2/l1 = {best.l2_ratio:g}, l3/l1 = {best.l3_ratio:g}",
+            f"best {found} at l2/l1 = {best.l2_ratio:g}, l3/l1 = {best.l3_ratio:g}",
             f"  links = [{', '.join(f'{v:.6g}' for v in best.links)}]",
             *_limits_text(best),
         ]

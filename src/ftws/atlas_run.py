@@ -48,6 +48,7 @@ __all__ = [
     "ATLAS_FORMAT",
     "DEFAULT_CONNECT_TIMEOUT",
     "FAULT_ENV",
+    "HEADER_DEFAULTS",
     "AtlasCell",
     "AtlasFile",
     "CellRunner",
@@ -65,6 +66,8 @@ ATLAS_FORMAT = 1
 DEFAULT_CONNECT_TIMEOUT = 5.0
 #: Environment variable of the fault-injection test hook (see the module docstring).
 FAULT_ENV = "FTWS_ATLAS_FAULT"
+#: Header fields that files written before them lack, and what such a file means by them.
+HEADER_DEFAULTS: Mapping[str, Any] = {"objective": "WF", "failure_probability": None}
 
 # Attempts per cell: the first run and one retry.
 _ATTEMPTS = 2
@@ -74,7 +77,7 @@ _FAULT_KINDS = ("raise", "exit", "raise-first", "exit-first")
 
 Pair = tuple[float, float]
 Index = tuple[int, int]
-#: progress(done, total, best_area) -> False to stop.
+#: progress(done, total, best_score) -> False to stop.
 Progress = Callable[[int, int, "float | None"], object]
 
 
@@ -96,7 +99,7 @@ class AtlasCell:
         failed cell.
     area : float
         Exact WF area of this design (``ftws.compute`` gives exactly this
-        number); NaN for a failed cell.
+        number), whatever the atlas's objective; NaN for a failed cell.
     pieces : int
         Number of pieces of WF (0 for a failed cell).
     success : bool
@@ -113,6 +116,11 @@ class AtlasCell:
         The neighbours whose optima started the search (warm starts).
     error : str or None
         Why the cell failed (after its retry), or None.
+    score : float
+        The objective's value for this design, as :attr:`ftws.OptimizeResult.score`:
+        ``area`` for ``"WF"``, the expected surviving area for ``"expected"``
+        (``ws.expected_area(p)``); NaN for a failed cell. Left out, it is
+        ``area`` (the WF objective's value, as in files written before scores).
     """
 
     index: Index
@@ -128,6 +136,11 @@ class AtlasCell:
     seed: int
     started_from: tuple[Index, ...] = ()
     error: str | None = None
+    score: float = math.nan
+
+    def __post_init__(self) -> None:
+        if math.isnan(self.score) and not math.isnan(self.area):
+            object.__setattr__(self, "score", self.area)
 
     @property
     def failed(self) -> bool:
@@ -150,6 +163,7 @@ class AtlasCell:
             "seed": self.seed,
             "started_from": [list(ij) for ij in self.started_from],
             "error": self.error,
+            "score": None if math.isnan(self.score) else self.score,
         }
 
     @classmethod
@@ -173,6 +187,7 @@ class AtlasCell:
         try:
             art = data["artificial"]
             area = data["area"]
+            score = data.get("score")  # files written before scores: the area (WF)
             return cls(
                 index=(int(data["index"][0]), int(data["index"][1])),
                 l2_ratio=float(data["l2_ratio"]),
@@ -187,6 +202,7 @@ class AtlasCell:
                 seed=int(data["seed"]),
                 started_from=tuple((int(a), int(b)) for a, b in data.get("started_from", ())),
                 error=None if data.get("error") is None else str(data["error"]),
+                score=math.nan if score is None else float(score),
             )
         except (KeyError, TypeError, ValueError, IndexError) as exc:
             raise ValueError(f"malformed atlas cell {dict(data)!r}: {exc!r}") from None
@@ -212,6 +228,8 @@ class CellTask:
     initial: tuple[tuple[Pair, Pair, Pair], ...]
     started_from: tuple[Index, ...]
     attempt: int
+    objective: str = "WF"
+    failure_probability: tuple[float, float, float] | None = None
 
 
 def _injected_fault(index: Index, attempt: int) -> str | None:
@@ -252,6 +270,8 @@ def run_cell(task: CellTask) -> AtlasCell:
         popsize=task.popsize,
         polish_evals=task.polish_evals,
         initial=task.initial or None,
+        objective=task.objective,
+        failure_probability=task.failure_probability,
     )
     return AtlasCell(
         index=task.index,
@@ -266,6 +286,7 @@ def run_cell(task: CellTask) -> AtlasCell:
         seconds=time.perf_counter() - start,
         seed=task.seed,
         started_from=task.started_from,
+        score=result.score,
     )
 
 
@@ -349,8 +370,9 @@ def read_atlas_lines(path: Path) -> tuple[dict[str, Any] | None, dict[Index, Atl
 def _differences(found: Mapping[str, Any], wanted: Mapping[str, Any]) -> list[str]:
     out = []
     for key in wanted:
-        if found.get(key) != wanted[key]:
-            out.append(f"{key}={found.get(key)!r} in the file, {wanted[key]!r} now")
+        value = found.get(key, HEADER_DEFAULTS.get(key))
+        if value != wanted[key]:
+            out.append(f"{key}={value!r} in the file, {wanted[key]!r} now")
     return out
 
 
@@ -362,7 +384,8 @@ class AtlasFile:
     path : Path
         The file. A missing or empty one gets ``header`` as its first line; an
         existing one must have been made with the same parameters (every key
-        of ``header``), and its cells are read into :attr:`cells` (a
+        of ``header``; a key it lacks has its :data:`HEADER_DEFAULTS` value),
+        and its cells are read into :attr:`cells` (a
         truncated last line is dropped, with a warning, and overwritten).
     header : dict
         The atlas's parameters as plain data.
@@ -575,6 +598,7 @@ def _failed_cell(task: CellTask, message: str) -> AtlasCell:
         seed=task.seed,
         started_from=task.started_from,
         error=message,
+        score=math.nan,
     )
 
 
@@ -607,8 +631,9 @@ def run_cells(
         :func:`warm_start_neighbours` order) and its attempt (1, 2, ...).
     record : callable(AtlasCell)
         Called with every finished cell (failed ones too), in this process.
-    progress : callable(done, total, best_area), optional
-        Called at the start and after every finished cell; returning False
+    progress : callable(done, total, best_score), optional
+        Called at the start and after every finished cell, with the best
+        successful cell's score so far (None before any); returning False
         stops the run (the running cells are finished first).
     neighbours : callable(index) -> indices
         The cells a cell waits for and starts from (:func:`warm_start_neighbours`;
@@ -633,13 +658,13 @@ def run_cells(
     isolate: deque[Index] = deque()  # cells to rerun alone after a worker death
     stopped = False
 
-    def best_area() -> float | None:
-        areas = [c.area for c in done.values() if c.success and not c.failed]
-        return max(areas) if areas else None
+    def best_score() -> float | None:
+        scores = [c.score for c in done.values() if c.success and not c.failed]
+        return max(scores) if scores else None
 
     def report() -> None:
         nonlocal stopped
-        if progress is not None and progress(len(done), total, best_area()) is False:
+        if progress is not None and progress(len(done), total, best_score()) is False:
             stopped = True
 
     def submit(index: Index) -> None:

@@ -32,10 +32,12 @@ from .atlas_cli import add_atlas_arguments, run_atlas
 from .cli_common import (
     PROG,
     ProgressBar,
+    add_objective_arguments,
     add_probability_arguments,
     add_robot_arguments,
     add_search_arguments,
     artificial_from_args,
+    objective_kwargs,
     physical_from_tokens,
     probability_kwargs,
     progress_bar,
@@ -52,7 +54,6 @@ from .design import (
 )
 from .export import figure_bytes, title_from_robot
 from .names import REGION_NAMES
-from .objectives import OBJECTIVES
 from .probabilities import failure_weights
 from .robot import Design
 from .task_cli import add_task_arguments, run_task
@@ -198,14 +199,7 @@ def _add_optimize_arguments(parser: argparse.ArgumentParser) -> None:
         help="accept a WF in several pieces (default: WF must be one piece)",
     )
     add_search_arguments(parser)
-    parser.add_argument(
-        "--objective",
-        choices=OBJECTIVES,
-        default="WF",
-        help="maximise WF's area (WF, the default) or the expected area that survives one "
-        "failure (expected; needs --failure-probability or --failure-rates)",
-    )
-    add_probability_arguments(parser)
+    add_objective_arguments(parser)
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
 
 
@@ -219,14 +213,7 @@ def _format_limits(result: OptimizeResult) -> list[str]:
 
 def _run_optimize(args: argparse.Namespace) -> int:
     physical = physical_from_tokens(args.physical)
-    probabilities = probability_kwargs(args, args.failures)
-    if args.objective == "expected" and not probabilities:
-        raise ValueError(
-            "--objective expected needs --failure-probability (p per joint) or "
-            "--failure-rates with --mission-time"
-        )
-    if args.objective == "WF" and probabilities:
-        raise ValueError("--failure-probability and --failure-rates go with --objective expected")
+    goal = objective_kwargs(args, args.failures)
     label = "WF" if args.objective == "WF" else "expected area"
     bar = progress_bar(label)
     try:
@@ -237,8 +224,7 @@ def _run_optimize(args: argparse.Namespace) -> int:
             connected=not args.allow_split,
             **search_kwargs(args),
             progress=bar,
-            objective=args.objective,
-            **probabilities,
+            **goal,
         )
     finally:
         if bar is not None:

@@ -1,7 +1,8 @@
 """What the ``ftws`` subcommands share: robot and search options, their parsing, the progress bar.
 
-:mod:`ftws.cli` (``compute``, ``optimize``, ``sweep``) and :mod:`ftws.task_cli`
-(``task check``, ``task design``) build their parsers from these, so an option
+:mod:`ftws.cli` (``compute``, ``optimize``, ``sweep``), :mod:`ftws.task_cli`
+(``task check``, ``task design``) and :mod:`ftws.atlas_cli` (``atlas``) build
+their parsers from these, so an option
 reads and checks the same everywhere. Parsing turns tokens into the values the
 core takes (degrees stay degrees: the command line is a user-facing edge); the
 range checks are the core's, whose ``ValueError`` the command line prints as
@@ -17,16 +18,19 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from .names import JOINTS, N_JOINTS
+from .objectives import OBJECTIVES
 from .optimizer import DEFAULT_MAXITER, DEFAULT_POLISH_EVALS, DEFAULT_POPSIZE
 from .probabilities import failure_weights
 
 __all__ = [
     "ProgressBar",
+    "add_objective_arguments",
     "add_probability_arguments",
     "add_robot_arguments",
     "add_search_arguments",
     "artificial_from_args",
     "fixed_from_tokens",
+    "objective_kwargs",
     "physical_from_tokens",
     "probability_kwargs",
     "progress_bar",
@@ -365,6 +369,41 @@ def probability_kwargs(args: argparse.Namespace, failures: Sequence[int]) -> dic
     except (TypeError, ValueError) as exc:
         raise ValueError(f"{option}: {exc}") from None
     return kwargs
+
+
+def add_objective_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add ``--objective`` and the probability options (``ftws optimize``, ``ftws atlas``)."""
+    parser.add_argument(
+        "--objective",
+        choices=OBJECTIVES,
+        default="WF",
+        help="maximise WF's area (WF, the default) or the expected area that survives one "
+        "failure (expected; needs --failure-probability or --failure-rates)",
+    )
+    add_probability_arguments(parser)
+
+
+def objective_kwargs(args: argparse.Namespace, failures: Sequence[int]) -> dict[str, Any]:
+    """``--objective`` and the probability options as keywords of :func:`ftws.optimize`, checked.
+
+    Examples
+    --------
+    >>> ns = argparse.Namespace(objective="expected", failure_probability=None,
+    ...                         failure_rates=None, mission_time=None)
+    >>> objective_kwargs(ns, (1, 2, 3))
+    Traceback (most recent call last):
+    ...
+    ValueError: --objective expected needs --failure-probability (p per joint) or --failure-rates with --mission-time
+    """  # noqa: E501
+    probabilities = probability_kwargs(args, failures)
+    if args.objective == "expected" and not probabilities:
+        raise ValueError(
+            "--objective expected needs --failure-probability (p per joint) or "
+            "--failure-rates with --mission-time"
+        )
+    if args.objective == "WF" and probabilities:
+        raise ValueError("--failure-probability and --failure-rates go with --objective expected")
+    return {"objective": args.objective, **probabilities}
 
 
 def progress_bar(label: str) -> ProgressBar | None:

@@ -610,8 +610,18 @@ def _ratios(cell: AtlasCell) -> str:
     return f"l2/l1 = {cell.l2_ratio:.4g}, l3/l1 = {cell.l3_ratio:.4g}"
 
 
+def _atlas_score(atlas: Atlas, cell: AtlasCell) -> str:
+    """A cell's score in words: ``WF 3.5000``, or ``expected area 4.1000 (WF 3.5000)``."""
+    if atlas.objective == "WF":
+        return f"WF {cell.area:.4f}"
+    return f"{atlas.score_label} {cell.score:.4f} (WF {cell.area:.4f})"
+
+
 def atlas_loaded(loaded: LoadedAtlas) -> str:
-    """What an atlas file holds: its grid, the cells done and failed, and its best cell.
+    """What an atlas file holds: its grid, objective, the cells done and failed, its best cell.
+
+    The objective is named when it is not WF's area (with its failure
+    probabilities), and the best cell's score is the objective's.
 
     Examples
     --------
@@ -629,11 +639,14 @@ def atlas_loaded(loaded: LoadedAtlas) -> str:
         f"{len(atlas.failed)} failed), l1 + l2 + l3 = {atlas.total_length:g}, "
         f"F = {{{', '.join(map(str, atlas.failures))}}}"
     )
+    if atlas.failure_probability is not None:
+        p = ", ".join(f"{v:g}" for v in atlas.failure_probability)
+        head += f", objective: {atlas.score_label} with p = ({p})"
     best = atlas.best()
     tail = (
         "no successful cell yet."
         if best is None
-        else f"best {atlas.objective} {best.area:.4f} at {_ratios(best)}."
+        else f"best {_atlas_score(atlas, best)} at {_ratios(best)}."
     )
     text = f"{head}; {tail}"
     return f"{text}  \n⚠ {loaded.note}" if loaded.note else text
@@ -670,7 +683,7 @@ def atlas_cell(atlas: Atlas, index: tuple[int, int], cell: AtlasCell | None) -> 
     search = "success" if cell.success else "no acceptable design found"
     return (
         f"**Cell {_ratios(cell)}**: L = ({links}), {_limits(cell.artificial)}  \n"
-        f"{atlas.objective} {cell.area:.4f} in {_pieces(cell.pieces)} "
+        f"{_atlas_score(atlas, cell)} in {_pieces(cell.pieces)} "
         f"(search: {search}, {cell.evaluations} designs, {cell.seconds:.1f} s)"
     )
 

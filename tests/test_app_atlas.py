@@ -72,3 +72,30 @@ def test_a_bad_file_says_why_and_keeps_the_atlas_shown(session) -> None:
     assert not panel.load("notes.json", b'{"links": [1, 2, 1]}')
     assert panel.gui_text.content.startswith("⚠ **Could not load the atlas:** notes.json: ")
     assert panel.atlas is not None and panel.gui_image.visible  # the last good one stays
+
+
+def test_an_expected_atlas_names_its_objective(session) -> None:
+    from concurrent.futures import ThreadPoolExecutor
+
+    import ftws
+
+    with ThreadPoolExecutor(1) as pool:  # a real 1 x 1 atlas, a tiny search
+        atlas = ftws.atlas(
+            3.0,
+            (1, 1, 1),
+            (1, 1, 1),
+            objective="expected",
+            failure_probability=(0.5, 0.3, 0.2),
+            executor=pool,
+            maxiter=0,
+            popsize=2,
+            polish_evals=0,
+        )
+    panel = session.studies.atlas
+    assert panel.load("expected.json", atlas.to_json().encode())
+    (cell,) = atlas.cells
+    assert "objective: expected area with p = (0.5, 0.3, 0.2)" in panel.gui_text.content
+    assert f"best expected area {cell.score:.4f} (WF {cell.area:.4f})" in panel.gui_text.content
+    assert panel.choose_best()
+    assert session.worker.wait_idle(30.0)
+    assert session.design.artificial == cell.artificial

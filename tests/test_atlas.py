@@ -530,3 +530,175 @@ def test_a_cluster_without_workers_is_told(sequential: Atlas) -> None:
         with pytest.warns(RuntimeWarning, match=r"has no workers yet: the cells wait"):
             late = atlas(TOTAL, GRID, GRID, executor=client, progress=join_at_start, **QUICK)
     assert _same_cells(late, sequential)
+
+
+# -- the expected-area objective ----------------------------------------------------------
+P = (0.5, 0.3, 0.2)
+# A 2 x 2 atlas maximising the expected surviving area, a few generations per cell.
+EXPECTED = dict(objective="expected", failure_probability=P)
+SMALL = (0.5, 2.0, 2)
+FEW = dict(maxiter=1, popsize=3, polish_evals=3)
+
+
+@pytest.fixture(scope="module")
+def expected_sequential() -> Atlas:
+    """The 2 x 2 expected-area atlas, one cell at a time in this process (1-2 s)."""
+    with CountingExecutor() as pool:
+        return atlas(TOTAL, SMALL, SMALL, executor=pool, workers=1, **EXPECTED, **FEW)
+
+
+def test_expected_atlas_on_a_pool_equals_the_sequential_one(expected_sequential: Atlas) -> None:
+    a = expected_sequential
+    assert a.complete and a.objective == "expected" and a.failure_probability == P
+    pooled = atlas(TOTAL, SMALL, SMALL, workers=2, **EXPECTED, **FEW)
+    assert _same_cells(pooled, a)
+    assert (pooled.objective, pooled.failure_probability) == ("expected", P)
+    # Warm starts as for WF: each cell starts from its neighbours' optima, and its
+    # score is at least theirs on its own links (when acceptable: WF in one piece).
+    compared = 0
+    for c in a.cells:
+        assert c.started_from == warm_start_neighbours(c.index)
+        for index in c.started_from:
+            neighbour = a.cell(*index)
+            assert neighbour is not None and neighbour.artificial is not None
+            ws = ftws.compute(c.links, neighbour.artificial)
+            if ws.components("WF") <= 1:
+                assert c.score >= ws.expected_area(P)
+                compared += 1
+    assert compared >= 2  # of the 4 neighbour pairs
+
+
+def test_expected_cells_score_the_expected_area(expected_sequential: Atlas) -> None:
+    # Computed again here from each cell's design alone (the atlas does not hold
+    # the engine's cache: the pooled run computed in other processes).
+    pooled = atlas(TOTAL, SMALL, SMALL, workers=2, warm_start=False, **EXPECTED, **FEW)
+    for a in (expected_sequential, pooled):
+        for c in a.cells:
+            assert c.success and not c.failed and c.artificial is not None
+            ws = ftws.compute(c.links, c.artificial, a.physical, a.failures)
+            assert c.score == ws.expected_area(P)
+            assert (c.area, c.pieces) == (ws.area("WF"), ws.components("WF"))
+            assert c.score >= c.area  # WF lies in every W0 & W_i
+    # A cell is exactly optimize(objective="expected") with its links, seed and starts.
+    corner = expected_sequential.cell(0, 0)
+    assert corner is not None
+    r = ftws.optimize(corner.links, seed=corner.seed, **EXPECTED, **FEW)
+    assert (r.score, r.area, r.artificial) == (corner.score, corner.area, corner.artificial)
+    # The best cell is the one of highest score, and the grid holds the scores.
+    best = expected_sequential.best()
+    assert best is not None and best.score == max(c.score for c in expected_sequential.cells)
+    grid = expected_sequential.grid("score")
+    assert all(grid[c.index] == c.score for c in expected_sequential.cells)
+
+
+def test_expected_atlas_file_round_trip(expected_sequential: Atlas, tmp_path: Path) -> None:
+    a = expected_sequential
+    assert a.params()["objective"] == "expected" and a.params()["failure_probability"] == list(P)
+    back = Atlas.from_json(a.to_json())
+    assert (back.objective, back.failure_probability) == ("expected", P)
+    assert back.params() == a.params() and _same_cells(back, a)
+    assert [c.score for c in back.cells] == [c.score for c in a.cells]
+    out = tmp_path / "expected.jsonl"
+    with CountingExecutor() as pool:
+        written = atlas(TOTAL, SMALL, SMALL, executor=pool, out=out, **EXPECTED, **FEW)
+    header = json.loads(out.read_text().splitlines()[0])
+    assert header["objective"] == "expected" and header["failure_probability"] == list(P)
+    read = Atlas.from_jsonl(out)
+    assert (read.objective, read.failure_probability) == ("expected", P)
+    assert _same_cells(read, written) and _same_cells(read, a)
+    rows = list(csv.DictReader(io.StringIO(a.to_csv())))
+    assert [float(r["score"]) for r in rows] == [c.score for c in a.cells]
+    assert [float(r["area"]) for r in rows] == [c.area for c in a.cells]
+    # The same atlas resumes (nothing to do) ...
+    with CountingExecutor() as pool:
+        atlas(TOTAL, SMALL, SMALL, executor=pool, out=out, **EXPECTED, **FEW)
+    assert pool.submitted == []
+    before = out.read_bytes()
+    # ... another objective or other probabilities are refused, naming the field.
+    with pytest.raises(ValueError, match=r"objective='expected' in the file, 'WF' now"):
+        atlas(TOTAL, SMALL, SMALL, out=out, **FEW)
+    other = (0.2, 0.3, 0.5)
+    with pytest.raises(
+        ValueError, match=r"failure_probability=\[0.5, 0.3, 0.2\] in the file, \[0.2, 0.3, 0.5\]"
+    ):
+        atlas(TOTAL, SMALL, SMALL, out=out, objective="expected", failure_probability=other, **FEW)
+    assert out.read_bytes() == before  # untouched
+
+
+def test_a_wf_file_refuses_an_expected_resume(tmp_path: Path) -> None:
+    out = tmp_path / "wf.jsonl"
+    tiny = dict(maxiter=0, popsize=2, polish_evals=0)
+    with CountingExecutor() as pool:
+        atlas(TOTAL, (1, 1, 1), (1, 1, 1), executor=pool, out=out, **tiny)
+    before = out.read_bytes()
+    with pytest.raises(
+        ValueError, match=r"objective='WF' in the file, 'expected' now; failure_probability=None"
+    ):
+        atlas(TOTAL, (1, 1, 1), (1, 1, 1), out=out, **EXPECTED, **tiny)
+    assert out.read_bytes() == before
+
+
+def test_files_without_objective_or_scores_are_wf_atlases(
+    sequential: Atlas, tmp_path: Path
+) -> None:
+    # A file written before the objective and scores were recorded.
+    header = {k: v for k, v in sequential.params().items() if k != "failure_probability"}
+    del header["objective"]
+    cells = []
+    for c in sequential.cells:
+        data = c.to_dict()
+        del data["score"]
+        cells.append(data)
+    old = tmp_path / "old.jsonl"
+    old.write_text("".join(json.dumps(r) + "\n" for r in (header, *cells)))
+    read = Atlas.from_jsonl(old)
+    assert read.objective == "WF" and read.failure_probability is None
+    assert [c.score for c in read.cells] == [c.area for c in sequential.cells]
+    assert _same_cells(read, sequential)
+    assert Atlas.from_json(json.dumps({**header, "cells": cells})).objective == "WF"
+    # It resumes as a WF atlas: nothing left to compute.
+    with CountingExecutor() as pool:
+        again = atlas(TOTAL, GRID, GRID, executor=pool, out=old, **QUICK)
+    assert pool.submitted == [] and _same_cells(again, sequential)
+
+
+@pytest.mark.parametrize(
+    "kwargs",
+    [
+        dict(objective="expected"),
+        dict(failure_probability=P),
+        dict(objective="expected", failure_probability=(0.5, -0.3, 0.2)),
+        dict(objective="expected", failure_probability=(0.5, math.nan, 0.2)),
+        dict(objective="expected", failure_probability=(2.0, 0.3, 0.2)),
+        dict(objective="expected", failure_probability=(0.0, 0.0, 0.0)),
+        dict(objective="expected", failure_probability=(0.5, 0.3)),
+        dict(objective="expected", failure_probability=(0.0, 0.0, 0.5), failures=(1, 2)),
+    ],
+)
+def test_bad_probabilities_get_optimize_s_messages(kwargs: dict) -> None:
+    fails = kwargs.get("failures", (1, 2, 3))
+    with pytest.raises(ValueError) as from_optimize:
+        ftws.optimize((1, 1, 1), **kwargs, **QUICK)
+    args = dict(total_length=TOTAL, l2_ratio=GRID, l3_ratio=GRID, **QUICK)
+    with pytest.raises(ValueError) as from_atlas:
+        atlas(**{**args, **kwargs, "failures": fails})
+    assert str(from_atlas.value) == str(from_optimize.value)
+    assert "failure_probability" in str(from_atlas.value)
+
+
+def test_expected_heat_map_colours_the_scores(expected_sequential: Atlas) -> None:
+    a = expected_sequential
+    ax = atlas_figure(a).axes[0]
+    (mesh,) = ax.collections
+    scores = a.grid("score")
+    np.testing.assert_array_equal(np.asarray(mesh.get_array()).reshape(2, 2), scores.T)
+    assert not np.array_equal(scores, a.grid("area"))  # the scores, not WF's areas
+    assert ax.get_title().startswith("Best expected area, l1 + l2 + l3 = 3, F = {1, 2, 3}")
+    assert "failure probabilities p = (0.5, 0.3, 0.2)" in ax.get_title()
+    colorbar = ax.figure.axes[1]
+    assert colorbar.get_ylabel() == "best expected area"
+    best = a.best()
+    assert best is not None
+    assert f"best: {best.score:.4g}" in ax.get_legend().get_texts()[0].get_text()
+    labels = sorted(t.get_text() for t in ax.texts)
+    assert labels == sorted(f"{c.score:.3g}" for c in a.cells if c is not best)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import io
 import json
+import math
 import socket
 import sys
 from pathlib import Path
@@ -171,4 +172,91 @@ def test_progress_bar_and_durations() -> None:
         "59m59s",
         "1h00m",
         "--",
+    ]
+
+
+# -- --objective expected ---------------------------------------------------------------
+P = ["--failure-probability", "0.5", "0.3", "0.2"]
+
+
+def test_expected_objective(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out, png = tmp_path / "e.jsonl", tmp_path / "e.png"
+    argv = ["atlas", *SMALL, *TINY, "--workers", "1", "--out", str(out), "--png", str(png)]
+    assert main([*argv, "--objective", "expected", *P]) == 0
+    text = capsys.readouterr().out
+    result = Atlas.from_jsonl(out)
+    assert result.objective == "expected" and result.failure_probability == (0.5, 0.3, 0.2)
+    best = result.best()
+    assert best is not None
+    assert "objective: expected area, failure probabilities p = (0.5, 0.3, 0.2)" in text
+    assert f"best expected area {best.score:.6f} (WF area {best.area:.6f} in " in text
+    assert png.read_bytes().startswith(PNG_SIGNATURE)
+    # Resumed with --json: the summary names the objective; a WF run on the file is refused.
+    assert main([*argv, "--objective", "expected", *P, "--json"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["computed"] == 0 and summary["objective"] == "expected"
+    assert summary["failure_probability"] == [0.5, 0.3, 0.2]
+    assert summary["best"]["score"] == best.score
+    assert main(argv) == 2
+    _assert_one_line_error(capsys.readouterr().err, "objective='expected' in the file, 'WF' now")
+
+
+def test_failure_rates_become_probabilities(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "r.jsonl"
+    argv = ["atlas", "--total-length", "3", "--l2", "1", "1", "--l3", "1", "1", *TINY]
+    argv += ["--workers", "1", "--out", str(out), "--objective", "expected", "--json"]
+    assert main([*argv, "--failure-rates", "1e-3", "0", "2e-3", "--mission-time", "100"]) == 0
+    summary = json.loads(capsys.readouterr().out)
+    expected = [-math.expm1(-0.1), 0.0, -math.expm1(-0.2)]
+    assert summary["failure_probability"] == expected
+    assert Atlas.from_jsonl(out).failure_probability == tuple(expected)
+
+
+@pytest.mark.parametrize(
+    ("extra", "fragments"),
+    [
+        (["--objective", "expected"], ["--objective expected needs --failure-probability"]),
+        (P, ["--failure-probability and --failure-rates go with --objective expected"]),
+        (
+            ["--objective", "expected", "--failure-probability", "2", "0", "0"],
+            ["--failure-probability: failure_probability[0] (joint 1) must be <= 1, got 2.0"],
+        ),
+        (
+            ["--objective", "expected", "--failure-probability", "0.1", "-0.2", "0.1"],
+            ["failure_probability[1] (joint 2) must be >= 0, got -0.2"],
+        ),
+        (
+            ["--objective", "expected", "--failure-probability", "0", "0", "0"],
+            ["failure_probability must be positive for at least one joint"],
+        ),
+        (
+            ["--objective", "expected", "--failure-probability", "0.1", "0.2"],
+            ["failure_probability must have 3 entries (one per joint), got 2"],
+        ),
+        (
+            ["--objective", "expected", "--failure-rates", "1", "1", "1"],
+            ["--failure-rates need --mission-time"],
+        ),
+    ],
+)
+def test_bad_probabilities_are_one_line(
+    extra: list[str], fragments: list[str], tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "a.jsonl"
+    assert main(["atlas", *SMALL, *TINY, "--out", str(out), *extra]) == 2
+    _assert_one_line_error(capsys.readouterr().err, *fragments)
+    assert not out.exists()  # refused before any file is written
+
+
+def test_progress_bar_names_the_score() -> None:
+    buffer, times = FakeTerminal(), iter([0.0, 1.0])
+    bar = AtlasProgressBar(buffer, width=4, clock=lambda: next(times), label="expected area")
+    bar(0, 2, None)
+    bar(1, 2, 4.5)
+    frames = buffer.getvalue().split("\r")[1:]
+    assert frames == [
+        "[    ] 0/2 cells  best expected area --  left --",
+        "[##  ] 1/2 cells  best expected area 4.5  left 1s",
     ]

@@ -139,3 +139,37 @@ def test_texts_of_the_atlas_folder() -> None:
     assert gs.atlas_cell_loaded(best, "Link 1: clamped.").endswith(
         f"loaded (its WF area: {best.area:.4f}). Link 1: clamped."
     )
+
+
+def test_texts_name_the_expected_objective() -> None:
+    from concurrent.futures import ThreadPoolExecutor
+
+    p = (0.5, 0.3, 0.2)
+    with ThreadPoolExecutor(1) as pool:  # a real 2 x 1 atlas, a tiny search per cell
+        atlas = ftws.atlas(
+            3.0,
+            (1.0, 1.5, 2),
+            (1.0, 1.0, 1),
+            objective="expected",
+            failure_probability=p,
+            executor=pool,
+            maxiter=0,
+            popsize=2,
+            polish_evals=0,
+        )
+    loaded = gs.read_atlas("expected.jsonl", atlas.to_json().encode())
+    best = loaded.atlas.best()
+    assert best is not None and best.score == max(c.score for c in atlas.cells)
+    assert gs.atlas_loaded(loaded) == (
+        "**expected.jsonl**: 2 × 1 cells (2 finished, 0 failed), l1 + l2 + l3 = 3, "
+        "F = {1, 2, 3}, objective: expected area with p = (0.5, 0.3, 0.2); "
+        f"best expected area {best.score:.4f} (WF {best.area:.4f}) at {_ratio_text(best)}."
+    )
+    text = gs.atlas_cell(loaded.atlas, best.index, best)
+    assert f"expected area {best.score:.4f} (WF {best.area:.4f}) in " in text
+    # The heat map is the core's figure of the scores: it renders with a square per cell.
+    assert sorted(gs.heat_map(loaded.atlas, dpi=40).boxes) == [(0, 0), (1, 0)]
+
+
+def _ratio_text(cell: ftws.AtlasCell) -> str:
+    return f"l2/l1 = {cell.l2_ratio:.4g}, l3/l1 = {cell.l3_ratio:.4g}"

@@ -35,7 +35,7 @@ import shapely
 
 from .angles import interval_offset
 from .arrangement import Arc, Curve, ParamCurve, Piece, restrict_curve, split_into_pieces
-from .batches import param_points_and_tangents, pieces_green
+from .batches import param_points_and_tangents, pieces_green, sample_many
 from .tolerances import (
     AREA_ROUNDING,
     BISECT_STEPS,
@@ -244,8 +244,18 @@ def classify_pieces(
     scale: float,
 ) -> list[BoundaryPiece]:
     """Keep the pieces whose two sides disagree, oriented with the region on the left."""
+    return _classified(pieces, curves, membership, scale)[0]
+
+
+def _classified(
+    pieces: Sequence[Piece],
+    curves: Sequence[Curve],
+    membership: Membership,
+    scale: float,
+) -> tuple[list[BoundaryPiece], Array]:
+    """:func:`classify_pieces` and the kept pieces' :func:`_oriented_points`."""
     if not pieces:
-        return []
+        return [], np.empty((0, 3, 2))
     t = np.array([p.midpoint_param() for p in pieces])
     in_left, in_right, norm = _side_tests([p.curve for p in pieces], t, curves, membership, scale)
     kept = [
@@ -279,18 +289,21 @@ def _oriented_points(boundary: Sequence[BoundaryPiece]) -> Array:
     return out
 
 
-def _without_duplicates(boundary: list[BoundaryPiece], tol: float) -> list[BoundaryPiece]:
+def _without_duplicates(
+    boundary: list[BoundaryPiece], tol: float
+) -> tuple[list[BoundaryPiece], Array]:
     """Keep one of boundary pieces that trace the same path; drop pairs traced both ways.
 
     Two curves that nearly coincide over a stretch (circles touching at a
     tangency, a trace that retraces an arc) give two pieces there, each
     passing the two-sided test because the offset crosses both. Counted
     twice, they would add their strip twice to Green's area; traced in
-    opposite directions they bound nothing.
+    opposite directions they bound nothing. Returns the kept pieces and their
+    :func:`_oriented_points`.
     """
+    path = _oriented_points(boundary) if boundary else np.empty((0, 3, 2))
     if len(boundary) < 2:
-        return boundary
-    path = _oriented_points(boundary)
+        return boundary, path
     fwd = path.reshape(len(boundary), 6)
     back = path[:, ::-1].reshape(len(boundary), 6)
     same = _close_pairs(fwd, fwd, tol)
@@ -305,7 +318,10 @@ def _without_duplicates(boundary: list[BoundaryPiece], tol: float) -> list[Bound
     for i, j in _covered_pairs(boundary, path, tol):
         if i not in drop and j not in drop:
             drop.add(j)
-    return [bp for k, bp in enumerate(boundary) if k not in drop]
+    if not drop:
+        return boundary, path
+    keep = [k for k in range(len(boundary)) if k not in drop]
+    return [boundary[k] for k in keep], path[keep]
 
 
 def _covered_pairs(
@@ -320,28 +336,44 @@ def _covered_pairs(
     too big). ``j``'s start, middle and end must lie on ``i`` within ``tol``
     and in ``i``'s direction; ``i`` is then kept, ``j`` dropped.
     """
+    n = len(boundary)
     lo = path.min(axis=1) - tol
     hi = path.max(axis=1) + tol
+    box_lo = np.empty((n, 2))
+    box_hi = np.empty((n, 2))
+    is_arc = np.array([isinstance(bp.piece.curve, Arc) for bp in boundary], dtype=bool)
+    if is_arc.any():
+        # Each half of an arc piece under half a turn lies within its sagitta of
+        # its chord, in the box of the piece's three points; a longer piece
+        # within its diameter of any of them.
+        bulge = np.array(
+            [
+                _arc_bulge(bp.piece.curve.radius, (bp.piece.tb - bp.piece.ta) / 4.0)
+                for bp in boundary
+                if isinstance(bp.piece.curve, Arc)
+            ]
+        )[:, None]
+        box_lo[is_arc] = lo[is_arc] - bulge
+        box_hi[is_arc] = hi[is_arc] + bulge
+    others = np.flatnonzero(~is_arc).tolist()
+    if others:
+        coarse = [SIDE_POLYLINE_ERROR * boundary[k].piece.curve.scale for k in others]
+        for k, poly, err in zip(others, _piece_polylines(boundary, others, coarse), coarse):
+            box_lo[k] = poly.min(axis=0) - err - tol
+            box_hi[k] = poly.max(axis=0) + err + tol
+    # inside[i, j]: piece j's three points lie in piece i's box (all pairs at once).
+    inside = np.all(
+        (path[None] >= box_lo[:, None, None]) & (path[None] <= box_hi[:, None, None]), axis=(2, 3)
+    )
+    np.fill_diagonal(inside, False)
+    rows = np.flatnonzero(inside.any(axis=1)).tolist()
+    fine_of = [i for i in rows if not is_arc[i]]
+    fine = dict(zip(fine_of, _piece_polylines(boundary, fine_of, [0.25 * tol] * len(fine_of))))
     out: list[tuple[int, int]] = []
-    for i, bp in enumerate(boundary):
+    for i in rows:
+        bp = boundary[i]
         curve = bp.piece.curve
-        if isinstance(curve, Arc):
-            # Each half of an arc piece under half a turn lies within its sagitta of
-            # its chord, in the box of the piece's three points; a longer piece
-            # within its diameter of any of them.
-            quarter = (bp.piece.tb - bp.piece.ta) / 4.0
-            bulge = curve.radius * (1.0 - math.cos(quarter) if quarter < math.pi / 4 else 2.0)
-            box_lo, box_hi = lo[i] - bulge, hi[i] + bulge
-        else:
-            coarse = SIDE_POLYLINE_ERROR * curve.scale
-            poly = bp.polyline(coarse)
-            box_lo = poly.min(axis=0) - coarse - tol
-            box_hi = poly.max(axis=0) + coarse + tol
-        inside = np.all((path >= box_lo) & (path <= box_hi), axis=(1, 2))
-        inside[i] = False
-        js = np.flatnonzero(inside)
-        if len(js) == 0:
-            continue
+        js = np.flatnonzero(inside[i])
         pts = path[js].reshape(-1, 2)
         if isinstance(curve, Arc):
             rel = pts - np.array(curve.center)
@@ -352,7 +384,7 @@ def _covered_pairs(
             near &= (u >= -slack) & (u <= bp.piece.tb - bp.piece.ta + slack)
             along = u if bp.orientation > 0 else -u
         else:
-            line = shapely.LineString(bp.polyline(0.25 * tol))  # in the piece's direction
+            line = shapely.LineString(fine[i])  # in the piece's direction
             points = shapely.points(pts)
             near = shapely.distance(points, line) <= tol
             along = shapely.line_locate_point(line, points)
@@ -361,6 +393,32 @@ def _covered_pairs(
         forward = (along[:, 0] < along[:, 1]) & (along[:, 1] < along[:, 2])
         out += [(i, int(j)) for j in js[near & forward]]
     return out
+
+
+def _arc_bulge(radius: float, quarter: float) -> float:
+    """How far an arc piece of a quarter-span ``quarter`` strays from the box of its 3 points."""
+    return radius * (1.0 - math.cos(quarter) if quarter < math.pi / 4 else 2.0)
+
+
+def _piece_polylines(
+    boundary: Sequence[BoundaryPiece], which: Sequence[int], max_error: Sequence[float]
+) -> list[Array]:
+    """``boundary[k].polyline(max_error[i])`` for ``k = which[i]``; the non-arcs sampled together.
+
+    Each has the samples of its own :meth:`Piece.polyline`
+    (:func:`~ftws.batches.sample_many` refines side by side, same floats).
+    """
+    out: dict[int, Array] = {}
+    params = [i for i, k in enumerate(which) if not isinstance(boundary[k].piece.curve, Arc)]
+    for err in sorted({max_error[i] for i in params}):
+        group = [i for i in params if max_error[i] == err]
+        pieces = [boundary[which[i]].piece for i in group]
+        sampled, _ = sample_many(
+            [_param(p.curve) for p in pieces], [p.ta for p in pieces], [p.tb for p in pieces], err
+        )
+        for i, (_, pts) in zip(group, sampled):
+            out[i] = pts if boundary[which[i]].orientation > 0 else pts[::-1]
+    return [out[i] if i in out else boundary[k].polyline(max_error[i]) for i, k in enumerate(which)]
 
 
 def _close_pairs(a: Array, b: Array, tol: float) -> list[tuple[int, int]]:
@@ -465,7 +523,10 @@ def polygons_from_boundary(
     """
     if not boundary:
         return shapely.Polygon(), 0.0
-    lines = [bp.polyline(max_error).copy() for bp in boundary]
+    lines = [
+        ln.copy()
+        for ln in _piece_polylines(boundary, range(len(boundary)), [max_error] * len(boundary))
+    ]
     length = sum(_polyline_length(ln) for ln in lines)
     _snap_ends(lines, SNAP_TOL * scale)
     noded = shapely.unary_union([shapely.LineString(ln) for ln in lines])
@@ -560,8 +621,10 @@ def build_region(
     (0.0, 0, True)
     """
     pieces = split_into_pieces(curves, scale, groups)
-    boundary = classify_pieces(pieces, curves, membership, scale)
-    area = _green_area(boundary, scale)
+    boundary, path = _classified(pieces, curves, membership, scale)
+    gaps, closing = _loop_closures(boundary, path)
+    area = _green_area(boundary, scale, closing)
+    closed = bool(np.all(gaps <= CLOSED_TOL * scale))  # as boundary_is_closed
     error = max_error
     exact = True
     checked = False
@@ -569,7 +632,6 @@ def build_region(
     for step in range(REFINE_STEPS):
         geometry, perimeter = polygons_from_boundary(boundary, membership, scale, error)
         agrees = abs(geometry.area - area) <= perimeter * error + AREA_ROUNDING * scale * scale
-        closed = boundary_is_closed(boundary, CLOSED_TOL * scale)
         if agrees and closed:
             fallback = False
             break
@@ -580,8 +642,10 @@ def build_region(
             finer = split_where_tests_change(pieces, curves, membership, scale)
             if len(finer) != len(pieces):
                 pieces = finer
-                boundary = classify_pieces(pieces, curves, membership, scale)
-                area = _green_area(boundary, scale)
+                boundary, path = _classified(pieces, curves, membership, scale)
+                gaps, closing = _loop_closures(boundary, path)
+                area = _green_area(boundary, scale, closing)
+                closed = bool(np.all(gaps <= CLOSED_TOL * scale))
                 continue
         error /= 10.0
         if not closed:
@@ -631,7 +695,9 @@ def boundary_is_closed(boundary: Sequence[BoundaryPiece], tol: float) -> bool:
     return bool(np.all(gaps <= tol))
 
 
-def _loop_closures(boundary: Sequence[BoundaryPiece]) -> tuple[Array, Array]:
+def _loop_closures(
+    boundary: Sequence[BoundaryPiece], path: Array | None = None
+) -> tuple[Array, Array]:
     """Close the loops: each piece's end joined to a different piece's start.
 
     Ends meet starts only to within the splitter's rounding (and, where curves
@@ -640,9 +706,13 @@ def _loop_closures(boundary: Sequence[BoundaryPiece]) -> tuple[Array, Array]:
     gaps' lengths, shape (N,), and Green's term of the straight segment that
     closes each gap, ``1/2 (e x s)``, shape (N,): with them the pieces form
     closed loops whose area does not depend on where the origin is (an open
-    gap g at distance |x| from it would add about ``|x| g / 2``).
+    gap g at distance |x| from it would add about ``|x| g / 2``). ``path`` is
+    the pieces' :func:`_oriented_points` where known already.
     """
-    path = _oriented_points(boundary)
+    if not boundary:
+        return np.empty(0), np.empty(0)
+    if path is None:
+        path = _oriented_points(boundary)
     starts, stops = path[:, 0], path[:, 2]
     n = len(boundary)
     if n <= DENSE_PAIRS:
@@ -671,11 +741,12 @@ def _loop_closures(boundary: Sequence[BoundaryPiece]) -> tuple[Array, Array]:
     return gaps, closing
 
 
-def _green_area(boundary: Sequence[BoundaryPiece], scale: float) -> float:
+def _green_area(boundary: Sequence[BoundaryPiece], scale: float, closing: Array) -> float:
+    """Green's area of the pieces closed into loops (``closing``: :func:`_loop_closures`)."""
     greens = pieces_green([bp.piece for bp in boundary])
     area = float(sum(bp.orientation * g for bp, g in zip(boundary, greens)))
     if boundary:
-        area += float(_loop_closures(boundary)[1].sum())
+        area += float(closing.sum())
     return max(area, 0.0) if area > -AREA_ROUNDING * scale * scale else area
 
 

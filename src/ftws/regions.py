@@ -366,33 +366,44 @@ def _covered_pairs(
         (path[None] >= box_lo[:, None, None]) & (path[None] <= box_hi[:, None, None]), axis=(2, 3)
     )
     np.fill_diagonal(inside, False)
-    rows = np.flatnonzero(inside.any(axis=1)).tolist()
-    fine_of = [i for i in rows if not is_arc[i]]
-    fine = dict(zip(fine_of, _piece_polylines(boundary, fine_of, [0.25 * tol] * len(fine_of))))
     out: list[tuple[int, int]] = []
-    for i in rows:
-        bp = boundary[i]
-        curve = bp.piece.curve
+    # The arcs' candidates, all pairs together: each point on the circle within
+    # tol, at an angle within tol of the piece, in the piece's direction.
+    ai, aj = np.nonzero(inside & is_arc[:, None])
+    if len(ai):
+        rows = [boundary[i] for i in ai.tolist()]
+        arcs = [_arc(bp.piece.curve) for bp in rows]
+        cen = np.array([a.center for a in arcs])
+        rad = np.array([a.radius for a in arcs])
+        ta = np.array([bp.piece.ta for bp in rows])
+        width = np.array([bp.piece.tb - bp.piece.ta for bp in rows])
+        rel = path[aj] - cen[:, None, :]
+        near = np.abs(np.hypot(rel[..., 0], rel[..., 1]) - rad[:, None]) <= tol
+        u = interval_offset(np.arctan2(rel[..., 1], rel[..., 0]), ta[:, None])
+        u = np.where(u > (math.pi + 0.5 * width)[:, None], u - TWO_PI, u)
+        slack = (tol / rad)[:, None]
+        near &= (u >= -slack) & (u <= width[:, None] + slack)
+        forward = np.array([bp.orientation > 0 for bp in rows], dtype=bool)[:, None]
+        along = np.where(forward, u, -u)
+        ok = near.all(axis=1) & (along[:, 0] < along[:, 1]) & (along[:, 1] < along[:, 2])
+        out += [(i, j) for i, j in zip(ai[ok].tolist(), aj[ok].tolist())]
+    fine_of = np.flatnonzero(inside.any(axis=1) & ~is_arc).tolist()
+    fine = _piece_polylines(boundary, fine_of, [0.25 * tol] * len(fine_of))
+    for i, poly in zip(fine_of, fine):
         js = np.flatnonzero(inside[i])
-        pts = path[js].reshape(-1, 2)
-        if isinstance(curve, Arc):
-            rel = pts - np.array(curve.center)
-            near = np.abs(np.hypot(rel[:, 0], rel[:, 1]) - curve.radius) <= tol
-            u = interval_offset(np.arctan2(rel[:, 1], rel[:, 0]), bp.piece.ta)
-            u = np.where(u > math.pi + 0.5 * (bp.piece.tb - bp.piece.ta), u - TWO_PI, u)
-            slack = tol / curve.radius
-            near &= (u >= -slack) & (u <= bp.piece.tb - bp.piece.ta + slack)
-            along = u if bp.orientation > 0 else -u
-        else:
-            line = shapely.LineString(fine[i])  # in the piece's direction
-            points = shapely.points(pts)
-            near = shapely.distance(points, line) <= tol
-            along = shapely.line_locate_point(line, points)
-        near = near.reshape(len(js), 3).all(axis=1)
-        along = along.reshape(len(js), 3)
+        line = shapely.LineString(poly)  # in the piece's direction
+        points = shapely.points(path[js].reshape(-1, 2))
+        near = (shapely.distance(points, line) <= tol).reshape(len(js), 3).all(axis=1)
+        along = shapely.line_locate_point(line, points).reshape(len(js), 3)
         forward = (along[:, 0] < along[:, 1]) & (along[:, 1] < along[:, 2])
         out += [(i, int(j)) for j in js[near & forward]]
-    return out
+    return sorted(out)
+
+
+def _arc(curve: Curve) -> Arc:
+    """A curve known to be an arc (for the type checker)."""
+    assert isinstance(curve, Arc)
+    return curve
 
 
 def _arc_bulge(radius: float, quarter: float) -> float:

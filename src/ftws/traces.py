@@ -28,7 +28,7 @@ Angles are in radians; lengths in the units of the links.
 from __future__ import annotations
 
 import functools
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 import numpy.typing as npt
@@ -86,30 +86,34 @@ def corner_family(
     kinds = sorted({(r[0], r[2]) for r in rows})
     kind_m = np.array([kinds.index((r[0], r[2])) for r in rows], dtype=np.intp)
 
+    # Per kind, the parts of each face's circle (and of the box corner) that do
+    # not depend on the lock angle, computed once for every member: the same
+    # floats as computing them at each call, without the numpy calls.
+    tables = {kind: _kind_tables(links, locked, *kind, va_m, vb_m) for kind in kinds}
+
     def corners(t: Array, member: IntArray, ja: int, jb: int) -> Array:
         # The members on faces of joints ja and jb: the free joints ka, kb are fixed.
-        va, vb, sign = va_m[member], vb_m[member], sign_m[member]
+        circle_a, circle_b, corner = tables[(ja, jb)]
+        sign = sign_m[member]
         ka, kb = 6 - locked - ja, 6 - locked - jb
-        cax, cay, ra, oa = _face_circle(links, locked, t, ja, va)
-        cbx, cby, rb, ob = _face_circle(links, locked, t, jb, vb)
+        trig = _Trig(t)
+        cax, cay, ra, oa = circle_a(trig, member)
+        cbx, cby, rb, ob = circle_b(trig, member)
         dx, dy = cbx - cax, cby - cay
         dist = np.hypot(dx, dy)
         with np.errstate(divide="ignore", invalid="ignore"):
             ux, uy = dx / dist, dy / dist
             if ja == jb:
-                along = (dist**2 + ra**2 - rb**2) / (2 * dist)
-                h2 = ra**2 - along**2
+                ra2 = ra * ra
+                along = (dist * dist + ra2 - rb * rb) / (2 * dist)
+                h2 = ra2 - along * along
                 ok = (dist > TANGENT_TOL * scale) & (h2 >= 0)
                 h = np.sqrt(np.where(ok, h2, 0.0))
                 px = cax + along * ux - sign * h * uy
                 py = cay + along * uy + sign * h * ux
             else:
                 # The configuration on both faces (the box corner), mirrored.
-                q0: dict[int, Array | float] = {locked: t, ja: va, jb: vb}
-                a2 = q0[1] + q0[2]
-                a3 = a2 + q0[3]
-                p0x = l1 * np.cos(q0[1]) + l2 * np.cos(a2) + l3 * np.cos(a3)
-                p0y = l1 * np.sin(q0[1]) + l2 * np.sin(a2) + l3 * np.sin(a3)
+                p0x, p0y = corner(trig, member)
                 along = (p0x - cax) * ux + (p0y - cay) * uy
                 px = 2 * (cax + along * ux) - p0x
                 py = 2 * (cay + along * uy) - p0y
@@ -120,7 +124,7 @@ def corner_family(
         ok &= in_interval(qb, ranges[kb - 1].lower, ranges[kb - 1].span)
         q = np.empty(t.shape + (3,))
         q[..., locked - 1] = t
-        q[..., ja - 1] = va
+        q[..., ja - 1] = va_m[member]
         q[..., ka - 1] = qa
         q[~ok] = np.nan
         return q
@@ -142,35 +146,137 @@ def corner_family(
     return family, [float(v) for v in sign_m]
 
 
-def _face_circle(
-    links: Sequence[float], locked: int, theta: Array, j: int, v: Array | float
-) -> tuple[Array | float, Array | float, Array, Array]:
-    """Circle traced by the free healthy joint with ``q_locked = theta`` and ``q_j = v``.
+class _Trig:
+    """``cos`` and ``sin`` of the lock angles of one call, each computed once when first asked."""
 
-    Returns the centre's coordinates ``cx``, ``cy``, the radius and the angle
+    def __init__(self, t: Array) -> None:
+        self.t = t
+        self._cos: Array | None = None
+        self._sin: Array | None = None
+
+    def cos(self) -> Array:
+        if self._cos is None:
+            self._cos = np.cos(self.t)
+        return self._cos
+
+    def sin(self) -> Array:
+        if self._sin is None:
+            self._sin = np.sin(self.t)
+        return self._sin
+
+
+_Circle = Callable[[_Trig, IntArray], tuple[Array | float, Array | float, Array | float, Array]]
+_Corner = Callable[[_Trig, IntArray], tuple[Array, Array]]
+
+
+def _kind_tables(
+    links: Sequence[float], locked: int, ja: int, jb: int, va_m: Array, vb_m: Array
+) -> tuple[_Circle, _Circle, _Corner]:
+    """The two face circles and the box corner of the members of one kind, as functions.
+
+    Each takes the lock angles (as :class:`_Trig`) and the members, and
+    returns each face's circle (:func:`_face_circle_of`), the corner the point
+    of the configuration on both faces; the member constants are computed
+    once here.
+    """
+    l1, l2, l3 = (float(x) for x in links)
+    circle_a = _face_circle_of(links, locked, ja, va_m)
+    circle_b = _face_circle_of(links, locked, jb, vb_m)
+    # q1 and q2 of the corner: the lock angle, or the value of one face.
+    v_of = {ja: va_m, jb: vb_m}
+
+    def corner(trig: _Trig, m: IntArray) -> tuple[Array, Array]:
+        t = trig.t
+        if locked == 1:
+            a2 = t + v_of[2][m]
+            a3 = a2 + v_of[3][m]
+            p0x = l1 * trig.cos() + l2 * np.cos(a2) + l3 * np.cos(a3)
+            p0y = l1 * trig.sin() + l2 * np.sin(a2) + l3 * np.sin(a3)
+        elif locked == 2:
+            a2 = v_of[1][m] + t
+            a3 = a2 + v_of[3][m]
+            p0x = c1x[m] + l2 * np.cos(a2) + l3 * np.cos(a3)
+            p0y = c1y[m] + l2 * np.sin(a2) + l3 * np.sin(a3)
+        else:
+            a3 = a2_m[m] + t
+            p0x = c12x[m] + l3 * np.cos(a3)
+            p0y = c12y[m] + l3 * np.sin(a3)
+        return p0x, p0y
+
+    if ja != jb and locked != 1:
+        q1 = v_of[1]
+        c1x, c1y = l1 * np.cos(q1), l1 * np.sin(q1)
+        if locked == 3:
+            a2_m = q1 + v_of[2]
+            c12x = c1x + l2 * np.cos(a2_m)
+            c12y = c1y + l2 * np.sin(a2_m)
+    return circle_a, circle_b, corner
+
+
+def _face_circle_of(links: Sequence[float], locked: int, j: int, v_m: Array) -> _Circle:
+    """Circle traced by the free healthy joint with ``q_locked = theta``, ``q_j = v_m[member]``.
+
+    Returns a function of the lock angles (:class:`_Trig`) and the members
+    giving the centre's coordinates ``cx``, ``cy``, the radius and the angle
     offset such that the free joint is ``phi - offset``; each an array shaped
-    like ``theta``, or a float where it does not depend on ``theta`` (this runs
-    thousands of times per region on small arrays, so it builds no stacked
-    arrays).
+    like ``theta``, or a float where it depends on neither. The terms without
+    the lock angle are computed here once for all members (the same floats as
+    computing them per point; this runs thousands of times per region on
+    small arrays).
     """
     l1, l2, l3 = (float(x) for x in links)
     k = 6 - locked - j
-    q: dict[int, Array | float] = {locked: theta, j: v}
     if k == 1:  # the arm from joint 1 outward turns about the base
-        q2, q3 = q[2], q[3]
-        a3 = q2 + q3
-        px = l1 + l2 * np.cos(q2) + l3 * np.cos(a3)
-        py = l2 * np.sin(q2) + l3 * np.sin(a3)
-        return 0.0, 0.0, np.hypot(px, py), np.arctan2(py, px)
+        if locked == 2:  # q2 the lock angle, q3 = v
+
+            def circle(trig: _Trig, m: IntArray) -> tuple[float, float, Array, Array]:
+                a3 = trig.t + v_m[m]
+                px = l1 + l2 * trig.cos() + l3 * np.cos(a3)
+                py = l2 * trig.sin() + l3 * np.sin(a3)
+                return 0.0, 0.0, np.hypot(px, py), np.arctan2(py, px)
+
+            return circle
+        cpx, cpy = l1 + l2 * np.cos(v_m), l2 * np.sin(v_m)  # q2 = v, q3 the lock angle
+
+        def circle1(trig: _Trig, m: IntArray) -> tuple[float, float, Array, Array]:
+            a3 = v_m[m] + trig.t
+            px = cpx[m] + l3 * np.cos(a3)
+            py = cpy[m] + l3 * np.sin(a3)
+            return 0.0, 0.0, np.hypot(px, py), np.arctan2(py, px)
+
+        return circle1
     if k == 2:
-        q1, q3 = q[1], q[3]
-        vx, vy = l2 + l3 * np.cos(q3), l3 * np.sin(q3)
-        return l1 * np.cos(q1), l1 * np.sin(q1), np.hypot(vx, vy), q1 + np.arctan2(vy, vx)
-    q1, q2 = q[1], q[2]
-    a2 = q1 + q2
-    cx = l1 * np.cos(q1) + l2 * np.cos(a2)
-    cy = l1 * np.sin(q1) + l2 * np.sin(a2)
-    return cx, cy, np.full(np.shape(theta), l3), np.asarray(a2)
+        if locked == 1:  # q1 the lock angle, q3 = v
+            vx, vy = l2 + l3 * np.cos(v_m), l3 * np.sin(v_m)
+            r_m, off_m = np.hypot(vx, vy), np.arctan2(vy, vx)
+
+            def circle2(trig: _Trig, m: IntArray) -> tuple[Array, Array, Array, Array]:
+                return l1 * trig.cos(), l1 * trig.sin(), r_m[m], trig.t + off_m[m]
+
+            return circle2
+        cx_m, cy_m = l1 * np.cos(v_m), l1 * np.sin(v_m)  # q1 = v, q3 the lock angle
+
+        def circle3(trig: _Trig, m: IntArray) -> tuple[Array, Array, Array, Array]:
+            wx, wy = l2 + l3 * trig.cos(), l3 * trig.sin()
+            return cx_m[m], cy_m[m], np.hypot(wx, wy), v_m[m] + np.arctan2(wy, wx)
+
+        return circle3
+    if locked == 1:  # q1 the lock angle, q2 = v
+
+        def circle4(trig: _Trig, m: IntArray) -> tuple[Array, Array, float, Array]:
+            a2 = trig.t + v_m[m]
+            cx = l1 * trig.cos() + l2 * np.cos(a2)
+            cy = l1 * trig.sin() + l2 * np.sin(a2)
+            return cx, cy, l3, a2
+
+        return circle4
+    c1x, c1y = l1 * np.cos(v_m), l1 * np.sin(v_m)  # q1 = v, q2 the lock angle
+
+    def circle5(trig: _Trig, m: IntArray) -> tuple[Array, Array, float, Array]:
+        a2 = v_m[m] + trig.t
+        return c1x[m] + l2 * np.cos(a2), c1y[m] + l2 * np.sin(a2), l3, a2
+
+    return circle5
 
 
 def null_q1_curves(

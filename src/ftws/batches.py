@@ -18,7 +18,7 @@ curve computes alone: the batching changes how many calls, never the floats.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 import numpy.typing as npt
@@ -47,6 +47,7 @@ __all__ = [
     "param_points_and_tangents",
     "pieces_green",
     "prefetch_coarse",
+    "prefetch_coarser",
     "sample_many",
 ]
 
@@ -81,20 +82,26 @@ def _member(curve: ParamCurve) -> int:
 
 
 def sample_many(
-    curves: Sequence[ParamCurve], ta: Sequence[float], tb: Sequence[float], max_error: float
+    curves: Sequence[ParamCurve],
+    ta: Sequence[float],
+    tb: Sequence[float],
+    max_error: float,
+    points: Callable[[Array, IntArray], Array] | None = None,
 ) -> tuple[list[tuple[Array, Array]], tuple[Array, Array, IntArray]]:
     """:meth:`ParamCurve.sampled_points` of many stretches ``[ta[k], tb[k]]`` of ``curves[k]``.
 
     The same samples as each stretch's own sampling (the refinement is per
     chord, so the stretches refine side by side in one array), with one
     evaluation per family and round. Returns the ``(ts, pts)`` of each
-    stretch and every point evaluated, ``(t, points, stretch)``.
+    stretch and every point evaluated, ``(t, points, stretch)``. ``points(t,
+    stretch)``, where given, replaces the evaluation (points known already).
     """
     n = len(curves)
-    batch = CurveBatch(curves)
+    if points is None:
+        points = CurveBatch(curves).points
     ts = np.concatenate([np.linspace(a, b, CURVE_START_SAMPLES) for a, b in zip(ta, tb)])
     owner = np.repeat(np.arange(n, dtype=np.intp), CURVE_START_SAMPLES)
-    pts = batch.points(ts, owner)
+    pts = points(ts, owner)
     seen_t, seen_p, seen_o = [ts], [pts], [owner]
     count = np.full(n, CURVE_START_SAMPLES)
     # Chords still to test: their start indices into ts (never across two stretches).
@@ -104,7 +111,7 @@ def sample_many(
             break
         mid = 0.5 * (ts[todo] + ts[todo + 1])
         own = owner[todo]
-        pm = batch.points(mid, own)
+        pm = points(mid, own)
         seen_t.append(mid)
         seen_p.append(pm)
         seen_o.append(own)
@@ -162,6 +169,58 @@ def prefetch_coarse(curves: Sequence[ParamCurve], max_error: float) -> None:
             memo = np.concatenate([old, memo])
             memo = memo[np.argsort(memo[:, 0], kind="stable")]
         c._cache["points"] = memo
+
+
+def prefetch_coarser(curves: Sequence[ParamCurve], max_error: float) -> None:
+    """:func:`prefetch_coarse` at a coarser ``max_error``, from the points each curve remembers.
+
+    A coarser sampling of a curve tests a subtree of the chords of a finer one
+    (:meth:`~ParamCurve.sampled_points`), so after :func:`prefetch_coarse` at a
+    finer error every point it needs is in the curve's memory: the curves are
+    sampled side by side (:func:`sample_many`) with their points looked up in
+    one sorted array, and only a point not found is evaluated (and
+    remembered). The same samples and points as each curve's own
+    :meth:`~ParamCurve.coarse`.
+    """
+    todo = [c for c in curves if coarse_key(c, max_error) not in c._cache]
+    memos = [m for c in todo if (m := c._cache.get("points")) is not None]
+    if not todo or len(memos) < len(todo):
+        for c in todo:
+            c.coarse(max_error)
+        return
+    # Keys (curve, t) as complex numbers, which numpy orders by real part, then imaginary.
+    known = np.concatenate(memos)
+    keys = np.empty(len(known), dtype=complex)
+    keys.real = np.repeat(np.arange(len(todo)), [len(m) for m in memos])
+    keys.imag = known[:, 0]
+    order = np.argsort(keys, kind="stable")
+    keys, known_p = keys[order], known[order, 1:]
+    misses: list[tuple[Array, IntArray, Array]] = []
+
+    def remembered(t: Array, owner: IntArray) -> Array:
+        q = np.empty(len(t), dtype=complex)
+        q.real = owner
+        q.imag = t
+        at = np.minimum(np.searchsorted(keys, q), len(keys) - 1)
+        hit = keys[at] == q
+        if hit.all():
+            return known_p[at]
+        out = np.empty((len(t), 2))
+        out[hit] = known_p[at[hit]]
+        miss = ~hit
+        out[miss] = CurveBatch(todo).points(t[miss], owner[miss])
+        misses.append((t[miss], owner[miss], out[miss]))
+        return out
+
+    ta = [c.t0 for c in todo]
+    tb = [c.t1 for c in todo]
+    samples, _ = sample_many(todo, ta, tb, max_error, points=remembered)
+    for k, (c, (ts, pts)) in enumerate(zip(todo, samples)):
+        c._cache[coarse_key(c, max_error)] = np.concatenate([ts[:, None], pts], axis=1)
+        new = [np.concatenate([t[o == k, None], p[o == k]], axis=1) for t, o, p in misses]
+        if any(len(m) for m in new):
+            memo = np.concatenate([c._cache["points"], *new])
+            c._cache["points"] = memo[np.argsort(memo[:, 0], kind="stable")]
 
 
 def pieces_green(pieces: Sequence[Piece]) -> list[float]:

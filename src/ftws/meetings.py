@@ -27,7 +27,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .angles import angle_offset
-from .batches import CurveBatch, prefetch_coarse
+from .batches import CurveBatch, prefetch_coarse, prefetch_coarser
 from .curves import Arc, Curve, ParamCurve
 from .tolerances import (
     ANGLE_TOL,
@@ -139,11 +139,14 @@ def prefetch_samples(curves: Sequence[ParamCurve], scale: float) -> None:
     """Sample every curve for the meeting searches at once (one call per family and round).
 
     The finest of the searches' coarse polylines is sampled for all curves
-    together (:func:`~ftws.curves.prefetch_coarse`); the coarser ones then
-    reuse its points.
+    together (:func:`~ftws.batches.prefetch_coarse`); the coarser ones then
+    look up its points, all curves side by side too
+    (:func:`~ftws.batches.prefetch_coarser`).
     """
-    finest = min(ARC_COARSE_ERROR, CURVE_COARSE_ERROR, SELF_COARSE_ERROR)
-    prefetch_coarse(curves, finest * scale)
+    errors = sorted({ARC_COARSE_ERROR, CURVE_COARSE_ERROR, SELF_COARSE_ERROR})
+    prefetch_coarse(curves, errors[0] * scale)
+    for error in errors[1:]:
+        prefetch_coarser(curves, error * scale)
 
 
 def curve_boxes_near(curves: Sequence[Curve], scale: float) -> npt.NDArray[np.bool_]:

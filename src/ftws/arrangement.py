@@ -100,6 +100,7 @@ def without_arc_copies(curves: list[Curve], scale: float) -> list[Curve]:
     slack = near / np.maximum(rad, near)
 
     cen2 = np.einsum("ij,ij->i", cen, cen)
+    rad2 = rad**2
     # |d**2 - r**2| <= (2 r + near) near on a circle; the matrix product's rounding
     # (1e-16 of the squares) is far below the margin added to that.
     ring = (2 * rad + near) * near + 4 * near * (rad + near) + 1e-12 * scale * scale
@@ -113,8 +114,15 @@ def without_arc_copies(curves: list[Curve], scale: float) -> list[Curve]:
         if len(finite) == 0:
             return out
         p = pts[finite]
-        d2 = np.einsum("ij,ij->i", p, p)[:, None] - 2.0 * (p @ cen.T) + cen2[None]
-        fi, ai = np.nonzero(np.abs(d2 - rad[None] ** 2) <= ring[None])
+        # |p|**2 - 2 p.c + |c|**2 - r**2, in place (the same operations in the
+        # same order; a fresh array per step cost more than the arithmetic).
+        d2 = p @ cen.T
+        d2 *= -2.0
+        d2 += np.einsum("ij,ij->i", p, p)[:, None]
+        d2 += cen2[None]
+        d2 -= rad2[None]
+        np.abs(d2, out=d2)
+        fi, ai = np.nonzero(d2 <= ring[None])
         if len(fi) == 0:
             return out
         d = p[fi] - cen[ai]
@@ -144,21 +152,21 @@ def without_arc_copies(curves: list[Curve], scale: float) -> list[Curve]:
     t_off: list[float] = []
     owner: list[int] = []
     n = COPY_SAMPLES
+    # Every curve at once: a stretch is copied where two neighbouring samples lie
+    # on an arc (one alone is a crossing or a touch, not a copy).
+    finite_all = np.asarray(np.isfinite(pts_all).all(axis=2), dtype=bool)
+    on_all &= finite_all
+    run_all = np.zeros_like(on_all)
+    run_all[:, 1:-1] = on_all[:, 1:-1] & (on_all[:, :-2] | on_all[:, 2:])
+    run_all[:, 0] = on_all[:, 0] & on_all[:, 1]
+    run_all[:, -1] = on_all[:, -1] & on_all[:, -2]
+    copied = np.asarray(run_all.any(axis=1), dtype=bool)
     for k in range(len(params)):
-        ts, pts = ts_all[k], pts_all[k]
-        finite = np.all(np.isfinite(pts), axis=1)
-        if not finite.any():
+        ts = ts_all[k]
+        if not copied[k]:
             plans.append(None)
             continue
-        on = on_all[k] & finite
-        # A stretch is copied where two neighbouring samples lie on an arc (one
-        # alone is a crossing or a touch, not a copy).
-        run = on & (np.roll(on, 1) | np.roll(on, -1))
-        run[0] = on[0] and on[1]
-        run[-1] = on[-1] and on[-2]
-        if not run.any():
-            plans.append(None)
-            continue
+        run: npt.NDArray[np.bool_] = run_all[k]
         off = np.concatenate([[False], ~run, [False]]).astype(np.int8)
         edges = np.diff(off)
         stretches = list(

@@ -337,8 +337,9 @@ def _covered_pairs(
     and in ``i``'s direction; ``i`` is then kept, ``j`` dropped.
     """
     n = len(boundary)
-    lo = path.min(axis=1) - tol
-    hi = path.max(axis=1) + tol
+    pmin, pmax = path.min(axis=1), path.max(axis=1)
+    lo = pmin - tol
+    hi = pmax + tol
     box_lo = np.empty((n, 2))
     box_hi = np.empty((n, 2))
     is_arc = np.array([isinstance(bp.piece.curve, Arc) for bp in boundary], dtype=bool)
@@ -361,10 +362,8 @@ def _covered_pairs(
         for k, poly, err in zip(others, _piece_polylines(boundary, others, coarse), coarse):
             box_lo[k] = poly.min(axis=0) - err - tol
             box_hi[k] = poly.max(axis=0) + err + tol
-    # inside[i, j]: piece j's three points lie in piece i's box (all pairs at once).
-    inside = np.all(
-        (path[None] >= box_lo[:, None, None]) & (path[None] <= box_hi[:, None, None]), axis=(2, 3)
-    )
+    # inside[i, j]: piece j's three points (their box) lie in piece i's box (all pairs at once).
+    inside = np.all((pmin[None] >= box_lo[:, None]) & (pmax[None] <= box_hi[:, None]), axis=2)
     np.fill_diagonal(inside, False)
     out: list[tuple[int, int]] = []
     # The arcs' candidates, all pairs together: each point on the circle within

@@ -20,6 +20,7 @@ Angles and arc parameters are in radians.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable, Sequence
 
@@ -306,18 +307,40 @@ def _chord_pairs(p0: Array, p1: Array, eps: float) -> tuple[IntArray, IntArray]:
     starts = np.arange(0, m, size)
     blo = np.minimum.reduceat(lo, starts, axis=0)
     bhi = np.maximum.reduceat(hi, starts, axis=0)
-    bi, bj = np.triu_indices(len(starts))
+    bi, bj = _triu(len(starts), 0)
     near = np.all((blo[bi] <= bhi[bj]) & (blo[bj] <= bhi[bi]), axis=1)
     bi, bj = bi[near], bj[near]
-    oi, oj = np.divmod(np.arange(size * size), size)
+    oi, oj = _block_offsets(size)
     i = (starts[bi][:, None] + oi[None]).ravel()
     j = (starts[bj][:, None] + oj[None]).ravel()
     keep = (j < m) & (j >= i + 2)
     i, j = i[keep], j[keep]
-    keep = np.all((lo[i] <= hi[j]) & (lo[j] <= hi[i]), axis=1)
+    # The boxes of chords i and j overlap, one coordinate at a time (columns).
+    lox, loy, hix, hiy = lo[:, 0].copy(), lo[:, 1].copy(), hi[:, 0].copy(), hi[:, 1].copy()
+    keep = (lox[i] <= hix[j]) & (lox[j] <= hix[i])
+    keep &= loy[i] <= hiy[j]
+    keep &= loy[j] <= hiy[i]
     i, j = i[keep], j[keep]
     order = np.lexsort((j, i))
     return i[order], j[order]
+
+
+@functools.lru_cache(maxsize=256)
+def _triu(n: int, k: int) -> tuple[IntArray, IntArray]:
+    """``np.triu_indices(n, k)``, made once per size (read only)."""
+    i, j = np.triu_indices(n, k)
+    i.flags.writeable = False
+    j.flags.writeable = False
+    return i, j
+
+
+@functools.lru_cache(maxsize=8)
+def _block_offsets(size: int) -> tuple[IntArray, IntArray]:
+    """Row and column of every entry of a ``size`` x ``size`` block, flat (read only)."""
+    oi, oj = np.divmod(np.arange(size * size), size)
+    oi.flags.writeable = False
+    oj.flags.writeable = False
+    return oi, oj
 
 
 def self_crossing_params(a: ParamCurve, scale: float) -> list[float]:
@@ -681,7 +704,7 @@ def arc_meetings(
     r = np.array([a.radius for a in arcs])
     phi0 = np.array([a.phi0 for a in arcs])
     span = np.array([a.span for a in arcs])
-    i, j = np.triu_indices(n, 1)
+    i, j = _triu(n, 1)
     dx, dy = cx[j] - cx[i], cy[j] - cy[i]
     d = np.hypot(dx, dy)
     near = TANGENT_TOL * scale

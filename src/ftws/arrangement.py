@@ -28,7 +28,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .angles import interval_offset
-from .batches import CurveBatch
+from .batches import CurveBatch, linspaces
 from .curves import (
     Arc,
     ConfigFunction,
@@ -138,7 +138,7 @@ def without_arc_copies(curves: list[Curve], scale: float) -> list[Curve]:
         return curves
     # Every curve's samples in one evaluation per family.
     batch = CurveBatch(params)
-    ts_all = np.concatenate([np.linspace(c.t0, c.t1, COPY_SAMPLES) for c in params])
+    ts_all = linspaces([c.t0 for c in params], [c.t1 for c in params], COPY_SAMPLES)
     rows = np.repeat(np.arange(len(params), dtype=np.intp), COPY_SAMPLES)
     pts_flat = batch.points(ts_all, rows)
     on_all = on_an_arc(pts_flat).reshape(len(params), COPY_SAMPLES)

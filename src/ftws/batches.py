@@ -44,6 +44,7 @@ __all__ = [
     "CurveBatch",
     "batch_key",
     "batch_points",
+    "linspaces",
     "param_points_and_tangents",
     "pieces_green",
     "prefetch_coarse",
@@ -81,6 +82,29 @@ def _member(curve: ParamCurve) -> int:
     return func.member if isinstance(func, FamilyMember) else 0
 
 
+def linspaces(starts: Sequence[float], stops: Sequence[float], num: int) -> Array:
+    """``np.linspace(starts[k], stops[k], num)`` for every ``k``, concatenated, in one go.
+
+    The same floats as each call alone (``k * step + start``, the last one
+    ``stop``); where a step is zero numpy scales another way, and each is
+    then made alone.
+
+    >>> linspaces([0.0, 1.0], [1.0, 3.0], 3).tolist()
+    [0.0, 0.5, 1.0, 1.0, 2.0, 3.0]
+    """
+    a = np.asarray(starts, dtype=float)
+    b = np.asarray(stops, dtype=float)
+    if len(a) == 0:
+        return np.zeros(0)
+    step = (b - a) / max(num - 1, 1)
+    if num < 2 or not np.all(step != 0):
+        return np.concatenate([np.linspace(x, y, num) for x, y in zip(a.tolist(), b.tolist())])
+    y = np.arange(num, dtype=float)[None, :] * step[:, None]
+    y += a[:, None]
+    y[:, -1] = b
+    return y.ravel()
+
+
 def sample_many(
     curves: Sequence[ParamCurve],
     ta: Sequence[float],
@@ -99,7 +123,7 @@ def sample_many(
     n = len(curves)
     if points is None:
         points = CurveBatch(curves).points
-    ts = np.concatenate([np.linspace(a, b, CURVE_START_SAMPLES) for a, b in zip(ta, tb)])
+    ts = linspaces(ta, tb, CURVE_START_SAMPLES)
     owner = np.repeat(np.arange(n, dtype=np.intp), CURVE_START_SAMPLES)
     pts = points(ts, owner)
     seen_t, seen_p, seen_o = [ts], [pts], [owner]

@@ -38,7 +38,7 @@ from .curves import FamilyFunction, FamilyMember, ParamCurve
 from .kinematics import forward_kinematics
 from .robot import JointLimits
 from .searches import section_search
-from .tolerances import MERGE_TOL, RUN_SAMPLES, TANGENT_TOL, VALID_BISECT_STEPS
+from .tolerances import MERGE_TOL, RUN_SAMPLES, TANGENT_TOL, TWO_PI, VALID_BISECT_STEPS
 
 __all__ = ["corner_family", "family_runs", "null_q1_curves"]
 
@@ -94,7 +94,6 @@ def corner_family(
     def corners(t: Array, member: IntArray, ja: int, jb: int) -> Array:
         # The members on faces of joints ja and jb: the free joints ka, kb are fixed.
         circle_a, circle_b, corner = tables[(ja, jb)]
-        sign = sign_m[member]
         ka, kb = 6 - locked - ja, 6 - locked - jb
         trig = _Trig(t)
         cax, cay, ra, oa = circle_a(trig, member)
@@ -108,9 +107,9 @@ def corner_family(
                 along = (dist * dist + ra2 - rb * rb) / (2 * dist)
                 h2 = ra2 - along * along
                 ok = (dist > TANGENT_TOL * scale) & (h2 >= 0)
-                h = np.sqrt(np.where(ok, h2, 0.0))
-                px = cax + along * ux - sign * h * uy
-                py = cay + along * uy + sign * h * ux
+                sh = sign_m[member] * np.sqrt(np.where(ok, h2, 0.0))
+                px = cax + along * ux - sh * uy
+                py = cay + along * uy + sh * ux
             else:
                 # The configuration on both faces (the box corner), mirrored.
                 p0x, p0y = corner(trig, member)
@@ -118,10 +117,12 @@ def corner_family(
                 px = 2 * (cax + along * ux) - p0x
                 py = 2 * (cay + along * uy) - p0y
                 ok = dist > TANGENT_TOL * scale
-        qa = np.arctan2(py - cay, px - cax) - oa
-        qb = np.arctan2(py - cby, px - cbx) - ob
-        ok &= in_interval(qa, ranges[ka - 1].lower, ranges[ka - 1].span)
-        ok &= in_interval(qb, ranges[kb - 1].lower, ranges[kb - 1].span)
+            qa = np.arctan2(py - cay, px - cax) - oa
+            qb = np.arctan2(py - cby, px - cbx) - ob
+            # in_interval of each, here where NaN and infinities stay quiet.
+            for angle, lim in ((qa, ranges[ka - 1]), (qb, ranges[kb - 1])):
+                if lim.span < TWO_PI:
+                    ok &= np.mod(angle - lim.lower, TWO_PI) <= lim.span
         q = np.empty(t.shape + (3,))
         q[..., locked - 1] = t
         q[..., ja - 1] = va_m[member]

@@ -24,6 +24,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .curves import (
+    Arc,
     Curve,
     FamilyMember,
     ParamCurve,
@@ -42,6 +43,7 @@ from .tolerances import (
 
 __all__ = [
     "CurveBatch",
+    "arc_polylines",
     "batch_key",
     "batch_points",
     "linspaces",
@@ -103,6 +105,47 @@ def linspaces(starts: Sequence[float], stops: Sequence[float], num: int) -> Arra
     y += a[:, None]
     y[:, -1] = b
     return y.ravel()
+
+
+def arc_polylines(pieces: Sequence[Piece], max_error: float) -> list[Array]:
+    """:meth:`Piece.polyline` of many pieces of arcs, in a few numpy calls for all.
+
+    Each piece's parameters are its arc's :meth:`~ftws.curves.Arc.samples`
+    (``np.linspace``'s ``k * step + start``, the end set) and its points the
+    arc's :meth:`~ftws.curves.Arc.point` there: the same floats as each alone.
+
+    >>> from ftws.curves import Arc
+    >>> arc = Arc.from_circle((1.0, 0.0), 2.0, 0.0, np.pi)
+    >>> one = Piece(arc, 0.0, 1.0)
+    >>> bool(np.array_equal(arc_polylines([one], 1e-3)[0], one.polyline(1e-3)))
+    True
+    """
+    if not pieces:
+        return []
+    arcs = [p.curve for p in pieces]
+    assert all(isinstance(a, Arc) for a in arcs)
+    ta = np.array([p.ta for p in pieces])
+    tb = np.array([p.tb for p in pieces])
+    nums = np.array(
+        [a.sample_count(p.ta, p.tb, max_error) for a, p in zip(arcs, pieces) if isinstance(a, Arc)]
+    )
+    step = (tb - ta) / (nums - 1)
+    if not np.all(step != 0):  # np.linspace scales a zero step another way
+        return [p.polyline(max_error) for p in pieces]
+    ends = np.cumsum(nums)
+    first = ends - nums
+    owner = np.repeat(np.arange(len(pieces)), nums)
+    k = np.arange(ends[-1]) - first[owner]
+    t = k.astype(float) * step[owner]
+    t += ta[owner]
+    t[ends - 1] = tb
+    cx = np.array([a.center[0] for a in arcs if isinstance(a, Arc)])
+    cy = np.array([a.center[1] for a in arcs if isinstance(a, Arc)])
+    r = np.array([a.radius for a in arcs if isinstance(a, Arc)])
+    pts = np.empty((len(t), 2))
+    pts[:, 0] = cx[owner] + r[owner] * np.cos(t)
+    pts[:, 1] = cy[owner] + r[owner] * np.sin(t)
+    return np.split(pts, ends[:-1])
 
 
 def sample_many(

@@ -163,12 +163,15 @@ class Arc:
 
     def samples(self, ta: float, tb: float, max_error: float) -> Array:
         """Parameters from ``ta`` to ``tb`` whose chords deviate at most ``max_error``."""
+        return np.linspace(ta, tb, self.sample_count(ta, tb, max_error))
+
+    def sample_count(self, ta: float, tb: float, max_error: float) -> int:
+        """How many parameters :meth:`samples` takes from ``ta`` to ``tb`` (at least 2)."""
         if self.radius <= max_error:
             step = _PI / 2
         else:
             step = 2.0 * math.acos(max(1.0 - max_error / self.radius, -1.0))
-        n = max(1, math.ceil(abs(tb - ta) / max(step, MIN_SAMPLE_STEP)))
-        return np.linspace(ta, tb, n + 1)
+        return max(1, math.ceil(abs(tb - ta) / max(step, MIN_SAMPLE_STEP))) + 1
 
     def coarse(self, max_error: float) -> tuple[Array, Array]:
         """Samples of the whole arc and their points, within ``max_error``."""

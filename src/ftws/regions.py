@@ -35,7 +35,7 @@ import shapely
 
 from .angles import interval_offset
 from .arrangement import Arc, Curve, ParamCurve, Piece, restrict_curve, split_into_pieces
-from .batches import param_points_and_tangents, pieces_green, sample_many
+from .batches import arc_polylines, param_points_and_tangents, pieces_green, sample_many
 from .tolerances import (
     AREA_ROUNDING,
     BISECT_STEPS,
@@ -413,10 +413,11 @@ def _arc_bulge(radius: float, quarter: float) -> float:
 def _piece_polylines(
     boundary: Sequence[BoundaryPiece], which: Sequence[int], max_error: Sequence[float]
 ) -> list[Array]:
-    """``boundary[k].polyline(max_error[i])`` for ``k = which[i]``; the non-arcs sampled together.
+    """``boundary[k].polyline(max_error[i])`` for ``k = which[i]``, the pieces sampled together.
 
-    Each has the samples of its own :meth:`Piece.polyline`
-    (:func:`~ftws.batches.sample_many` refines side by side, same floats).
+    Each has the samples and points of its own :meth:`Piece.polyline`
+    (:func:`~ftws.batches.sample_many` refines side by side,
+    :func:`~ftws.batches.arc_polylines` samples arcs together; same floats).
     """
     out: dict[int, Array] = {}
     params = [i for i, k in enumerate(which) if not isinstance(boundary[k].piece.curve, Arc)]
@@ -428,7 +429,13 @@ def _piece_polylines(
         )
         for i, (_, pts) in zip(group, sampled):
             out[i] = pts if boundary[which[i]].orientation > 0 else pts[::-1]
-    return [out[i] if i in out else boundary[k].polyline(max_error[i]) for i, k in enumerate(which)]
+    arcs = [i for i, k in enumerate(which) if isinstance(boundary[k].piece.curve, Arc)]
+    for err in sorted({max_error[i] for i in arcs}):
+        group = [i for i in arcs if max_error[i] == err]
+        lines = arc_polylines([boundary[which[i]].piece for i in group], err)
+        for i, pts in zip(group, lines):
+            out[i] = pts if boundary[which[i]].orientation > 0 else pts[::-1]
+    return [out[i] for i in range(len(which))]
 
 
 def _close_pairs(a: Array, b: Array, tol: float) -> list[tuple[int, int]]:
@@ -539,7 +546,8 @@ def polygons_from_boundary(
     ]
     length = sum(_polyline_length(ln) for ln in lines)
     _snap_ends(lines, SNAP_TOL * scale)
-    noded = shapely.unary_union([shapely.LineString(ln) for ln in lines])
+    owner = np.repeat(np.arange(len(lines)), [len(ln) for ln in lines])
+    noded = shapely.unary_union(shapely.linestrings(np.concatenate(lines), indices=owner))
     faces = shapely.get_parts(shapely.polygonize(shapely.get_parts(noded)))
     faces = faces[shapely.area(faces) > 0]
     if len(faces) == 0:

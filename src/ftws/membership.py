@@ -21,6 +21,7 @@ boundary. Angles are in radians.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 
 import numpy as np
@@ -147,12 +148,25 @@ def _safe_div(num: Array, den: Array) -> Array:
     return np.where(pos, num / np.where(pos, den, 1.0), np.nan)
 
 
+@functools.lru_cache(maxsize=4096)
+def _cos_sin(b: float) -> tuple[float, float]:
+    """``np.cos(b)``, ``np.sin(b)`` of a limit (numpy's floats, made once per value)."""
+    return float(np.cos(b)), float(np.sin(b))
+
+
+@functools.lru_cache(maxsize=4096)
+def _angle(w: complex) -> float:
+    """``np.angle(w)`` (numpy's float, made once per value)."""
+    return float(np.angle(w))
+
+
 def _breakpoints(links: Sequence[float], points: Array, locked: int, ranges: Ranges) -> Array:
     """All held-joint angles where reachability of each point may change, shape (N, M)."""
     l1, l2, l3 = (float(v) for v in links)
     px, py = points[:, 0], points[:, 1]
     r = np.hypot(px, py)
     phix = np.arctan2(py, px)
+    rr = r * r  # the terms shared by several breakpoints, made once
     phis: list[Array] = []
     cs: list[Array] = []
 
@@ -164,46 +178,64 @@ def _breakpoints(links: Sequence[float], points: Array, locked: int, ranges: Ran
         return ranges[joint - 1].ends()
 
     if locked == 1:
+        den = _Divisor(2 * l1 * r)
         for reach in {l2 + l3, abs(l2 - l3)}:
-            add(phix, _safe_div(r * r + l1 * l1 - reach * reach, 2 * l1 * r))
+            add(phix, den.divide(rr + l1 * l1 - reach * reach))
+        two_r = 2 * r
         for b in limit_ends(2):
-            w = complex(l1 + l2 * np.cos(b), l2 * np.sin(b))
-            c = _safe_div(r * r + abs(w) ** 2 - l3 * l3, 2 * r * abs(w))
-            add(phix - np.angle(w), c)
+            cb, sb = _cos_sin(b)
+            w = complex(l1 + l2 * cb, l2 * sb)
+            c = _safe_div(rr + abs(w) ** 2 - l3 * l3, two_r * abs(w))
+            add(phix - _angle(w), c)
         for b in limit_ends(3):
-            rho2 = l2 * l2 + l3 * l3 + 2 * l2 * l3 * np.cos(b)
-            add(phix, _safe_div(r * r + l1 * l1 - rho2, 2 * l1 * r))
+            rho2 = l2 * l2 + l3 * l3 + 2 * l2 * l3 * _cos_sin(b)[0]
+            add(phix, den.divide(rr + l1 * l1 - rho2))
     elif locked == 2:
         zero = np.zeros_like(r)
         for s in (r + l3, np.abs(r - l3)):
             add(zero, (s * s - l1 * l1 - l2 * l2) / (2 * l1 * l2))
         for b in limit_ends(1):
-            yx, yy = px - l1 * np.cos(b), py - l1 * np.sin(b)
+            cb, sb = _cos_sin(b)
+            yx, yy = px - l1 * cb, py - l1 * sb
             ry = np.hypot(yx, yy)
             c = _safe_div(ry * ry + l2 * l2 - l3 * l3, 2 * l2 * ry)
             add(np.arctan2(yy, yx) - b, c)
         for b in limit_ends(3):
-            v = complex(l2 + l3 * np.cos(b), l3 * np.sin(b))
+            cb, sb = _cos_sin(b)
+            v = complex(l2 + l3 * cb, l3 * sb)
             if abs(v) > 0:
-                c = (r * r - l1 * l1 - abs(v) ** 2) / (2 * l1 * abs(v))
-                add(np.full_like(r, -np.angle(v)), c)
+                c = (rr - l1 * l1 - abs(v) ** 2) / (2 * l1 * abs(v))
+                add(np.full_like(r, -_angle(v)), c)
     else:
         zero = np.zeros_like(r)
         for t in (r + l1, np.abs(r - l1)):
             add(zero, (t * t - l2 * l2 - l3 * l3) / (2 * l2 * l3))
         for b in limit_ends(1):
-            ry2 = (px - l1 * np.cos(b)) ** 2 + (py - l1 * np.sin(b)) ** 2
+            cb, sb = _cos_sin(b)
+            ry2 = (px - l1 * cb) ** 2 + (py - l1 * sb) ** 2
             add(zero, (ry2 - l2 * l2 - l3 * l3) / (2 * l2 * l3))
         for b in limit_ends(2):
-            w = complex(l1 + l2 * np.cos(b), l2 * np.sin(b))
+            cb, sb = _cos_sin(b)
+            w = complex(l1 + l2 * cb, l2 * sb)
             if abs(w) > 0:
-                c = (r * r - abs(w) ** 2 - l3 * l3) / (2 * l3 * abs(w))
-                add(np.full_like(r, np.angle(w) - b), c)
+                c = (rr - abs(w) ** 2 - l3 * l3) / (2 * l3 * abs(w))
+                add(np.full_like(r, _angle(w) - b), c)
     if not cs:
         return np.empty((len(points), 0))
     # One root computation for every breakpoint family: (N, m) -> (N, 2 m).
     roots = _cos_roots(np.stack(phis, axis=1), np.stack(cs, axis=1))
     return roots.reshape(len(points), -1)
+
+
+class _Divisor:
+    """:func:`_safe_div` by one denominator, its test made once for several numerators."""
+
+    def __init__(self, den: Array) -> None:
+        self.pos = den > 0
+        self.den = np.where(self.pos, den, 1.0)
+
+    def divide(self, num: Array) -> Array:
+        return np.where(self.pos, num / self.den, np.nan)
 
 
 def _quantified(

@@ -184,9 +184,10 @@ def ik_2r(a: npt.ArrayLike, b: npt.ArrayLike, target: npt.ArrayLike) -> tuple[Ar
     with np.errstate(divide="ignore", invalid="ignore"):
         c = (r2 - a * a - b * b) / denom
     reachable = (denom > 0) & (c >= -1.0) & (c <= 1.0)
-    c = np.clip(np.where(reachable, c, np.nan), -1.0, 1.0)
-    up = np.arccos(c)
-    alpha2 = np.stack([up, -up], axis=-1)
+    up = np.arccos(np.where(reachable, c, np.nan))  # within [-1, 1] where reachable
+    alpha2 = np.empty(up.shape + (2,))
+    alpha2[..., 0] = up
+    alpha2[..., 1] = -up
     bb = b[..., None] if b.ndim else b
     aa = a[..., None] if a.ndim else a
     base = np.arctan2(y, x)[..., None]

@@ -102,7 +102,7 @@ def _locked_branches(
     ``qa``, ``qb`` (N, K, 2) are the angles of the free joints ``ja`` and ``jb``.
     """
     l1, l2, l3 = (float(v) for v in links)
-    x = np.broadcast_to(points[:, None, :], theta.shape + (2,))
+    x = points[:, None, :]  # broadcast against theta by each operation
     if locked == 1:
         base = l1 * np.stack([np.cos(theta), np.sin(theta)], axis=-1)
         a1, a2, ok = ik_2r(l2, l3, x - base)

@@ -517,21 +517,26 @@ def _roots_and_minima(
             break
         parts_t: list[Array] = []
         parts_i: list[IntArray] = []
+        n_live = 0
         if rooting:
             den = ghi - glo
             t = np.where(
                 den != 0, (lo * ghi - hi * glo) / np.where(den != 0, den, 1.0), 0.5 * (lo + hi)
             )
             t = np.clip(t, np.minimum(lo, hi), np.maximum(lo, hi))
-            parts_t.append(t)
-            parts_i.append(ridx)
+            # Only the live brackets are evaluated (a frozen one ignores its value).
+            live_at = np.flatnonzero(~done)
+            n_live = len(live_at)
+            parts_t.append(t[live_at])
+            parts_i.append(ridx[live_at])
         if minimise:
             xs = mlo[:, None] + frac[None, :] * (mhi - mlo)[:, None]
             parts_t.append(xs.ravel())
             parts_i.append(np.repeat(idx_min, SECTIONS))
         gall = g(np.concatenate(parts_t), np.concatenate(parts_i))
         if rooting:
-            gt = gall[:n_r]
+            gt = glo.copy()
+            gt[live_at] = gall[:n_live]
             same_lo = np.sign(gt) == np.sign(glo)
             live = ~done
             # Move the end on the side of the new point; halve the stale end's value (Illinois).
@@ -549,7 +554,7 @@ def _roots_and_minima(
             done |= (np.abs(hi - lo) < ROOT_PARAM_TOL) | (gt == 0)
         if minimise:
             # Keep the two sub-intervals beside the smallest |g| (8 times narrower).
-            gm = gall[n_r:] if rooting else gall
+            gm = gall[n_live:]
             j = np.argmin(np.abs(gm.reshape(n_m, SECTIONS)), axis=1)
             nlo = np.where(j > 0, xs[rows, np.maximum(j - 1, 0)], mlo)
             mhi = np.where(j < SECTIONS - 1, xs[rows, np.minimum(j + 1, SECTIONS - 1)], mhi)

@@ -116,6 +116,14 @@ def _on_arc(arc: Arc, t: float, slack: float = ANGLE_TOL) -> bool:
     return u <= arc.span + slack or u >= TWO_PI - slack
 
 
+def _to_params(t: Array, k: IntArray, phi0: Array, span: Array) -> list[float]:
+    """:func:`_to_param` of angles ``t[m]`` on arcs ``k[m]`` (starts and spans given), at once."""
+    u = np.mod(t - phi0[k], TWO_PI)
+    u = np.where((u > span[k]) & (u - span[k] > TWO_PI - u), 0.0, u)
+    out: list[float] = (phi0[k] + np.minimum(u, span[k])).tolist()
+    return out
+
+
 def _to_param(arc: Arc, t: float) -> float:
     """Map an angle onto ``[t0, t1]`` of the arc (clamped to the nearer end when off it)."""
     u = angle_offset(t, arc.phi0)
@@ -727,10 +735,23 @@ def arc_meetings(
     for a, b in zip(same_i, same_j):
         parent[root(a)] = root(b)
     groups = {index[k]: root(k) for k in set(same_i) | set(same_j)}
-    for a, b in zip(same_i, same_j):
-        for ta, tb in _arc_arc_params(arcs[a], arcs[b], scale):
-            cuts[index[a]].append(_to_param(arcs[a], ta))
-            cuts[index[b]].append(_to_param(arcs[b], tb))
+    if same_i:
+        # Arcs on one circle: each split where the other starts or ends, as
+        # _arc_arc_params and _to_param do pair by pair (the same floats: Python's
+        # % on floats is numpy's mod), for all pairs at once.
+        si, sj = i[same], j[same]
+        ends = np.concatenate([phi0[sj], phi0[sj] + span[sj], phi0[si], phi0[si] + span[si]])
+        on = np.concatenate([si, si, sj, sj])  # the arc each end is tested on
+        u = np.mod(ends - phi0[on], TWO_PI)
+        hit = (u <= span[on] + ANGLE_TOL) | (u >= TWO_PI - ANGLE_TOL)
+        t = ends[hit]
+        pair_a = np.concatenate([si, si, si, si])[hit]
+        pair_b = np.concatenate([sj, sj, sj, sj])[hit]
+        for k, v in zip(
+            np.concatenate([pair_a, pair_b]).tolist(),
+            _to_params(np.concatenate([t, t]), np.concatenate([pair_a, pair_b]), phi0, span),
+        ):
+            cuts[index[k]].append(v)
     i, j, dx, dy, d = i[meet], j[meet], dx[meet], dy[meet], d[meet]
     if len(i) == 0:
         return groups

@@ -138,7 +138,8 @@ def _nearest_on_segments(points: Array, a0: Array, a1: Array) -> Array:
     len2 = np.einsum("ij,ij->i", d, d)
     rel = points[:, None, :] - a0[None]
     with np.errstate(divide="ignore", invalid="ignore"):
-        u = np.clip(np.einsum("nij,ij->ni", rel, d) / np.where(len2 > 0, len2, 1.0), 0.0, 1.0)
+        u = np.einsum("nij,ij->ni", rel, d) / np.where(len2 > 0, len2, 1.0)
+        u = np.minimum(np.maximum(u, 0.0), 1.0)  # np.clip's values, without its overhead
     foot = a0[None] + u[..., None] * d[None]
     dist = np.hypot(points[:, None, 0] - foot[..., 0], points[:, None, 1] - foot[..., 1])
     return dist.min(axis=1)
@@ -192,23 +193,17 @@ def curve_curve_params(a: ParamCurve, b: ParamCurve, scale: float) -> list[tuple
 def _polyline_data(curve: ParamCurve, scale: float) -> tuple[Array, ...]:
     """A curve's coarse polyline for the pair seeds and what every pair needs of it.
 
-    ``(ts, pts, lo, hi, step, s0, s1, seg_lo, seg_hi)``: samples, points, the
-    box, the longest chord, the chords' ends and their boxes.
+    ``(ts, pts, lo, hi, step, s0, s1, seg_lo, seg_hi, x, y, seg_lo_x, seg_lo_y,
+    seg_hi_x, seg_hi_y)``: samples, points, the box, the longest chord, the
+    chords' ends and their boxes, and the coordinates of the points and of the
+    chords' boxes as columns (for the box tests, one coordinate at a time).
     """
     ts, pts = _coarse(curve, CURVE_COARSE_ERROR * scale)
     step = float(np.hypot(*np.diff(pts, axis=0).T).max()) if len(pts) > 1 else 0.0
     s0, s1 = pts[:-1], pts[1:]
-    return (
-        ts,
-        pts,
-        pts.min(0),
-        pts.max(0),
-        np.array(step),
-        s0,
-        s1,
-        np.minimum(s0, s1),
-        np.maximum(s0, s1),
-    )
+    seg_lo, seg_hi = np.minimum(s0, s1), np.maximum(s0, s1)
+    columns = [a[:, c].copy() for a in (pts, seg_lo, seg_hi) for c in (0, 1)]
+    return (ts, pts, pts.min(0), pts.max(0), np.array(step), s0, s1, seg_lo, seg_hi, *columns)
 
 
 def _pair_seeds(da: tuple[Array, ...], db: tuple[Array, ...], scale: float) -> tuple[Array, Array]:
@@ -218,8 +213,8 @@ def _pair_seeds(da: tuple[Array, ...], db: tuple[Array, ...], scale: float) -> t
     """
     none = np.zeros(0)
     coarse = CURVE_COARSE_ERROR * scale
-    ta, pa, lo_a, hi_a, step, _, _, _, _ = da
-    tb, pb, lo_b, hi_b, _, s0, s1, seg_lo, seg_hi = db
+    ta, pa, lo_a, hi_a, step, _, _, _, _, pax, pay, _, _, _, _ = da
+    tb, pb, lo_b, hi_b, _, s0, s1, _, _, _, _, slox, sloy, shix, shiy = db
     # Cheap rejection: bounding boxes apart.
     if (lo_a > hi_b + 2 * coarse).any() or (lo_b > hi_a + 2 * coarse).any():
         return none, none
@@ -228,10 +223,13 @@ def _pair_seeds(da: tuple[Array, ...], db: tuple[Array, ...], scale: float) -> t
     # of b within `reach` of a's box can be nearer than `reach` to a point of a:
     # the others keep an infinite distance (a near point's far neighbours stay
     # farther than it, so the seeds are the same).
-    points = np.flatnonzero(np.all((pa >= lo_b - reach) & (pa <= hi_b + reach), axis=1))
+    blo, bhi = lo_b - reach, hi_b + reach
+    inside = (pax >= blo[0]) & (pax <= bhi[0]) & (pay >= blo[1]) & (pay <= bhi[1])
+    points = np.flatnonzero(inside)
     if len(points) == 0:
         return none, none
-    segs = np.all((seg_hi >= lo_a - reach) & (seg_lo <= hi_a + reach), axis=1)
+    alo, ahi = lo_a - reach, hi_a + reach
+    segs = (shix >= alo[0]) & (slox <= ahi[0]) & (shiy >= alo[1]) & (sloy <= ahi[1])
     if not segs.any():
         return none, none
     dist = np.full(len(pa), np.inf)

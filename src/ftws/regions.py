@@ -544,7 +544,7 @@ def polygons_from_boundary(
         ln.copy()
         for ln in _piece_polylines(boundary, range(len(boundary)), [max_error] * len(boundary))
     ]
-    length = sum(_polyline_length(ln) for ln in lines)
+    length = _total_length(lines)
     _snap_ends(lines, SNAP_TOL * scale)
     owner = np.repeat(np.arange(len(lines)), [len(ln) for ln in lines])
     noded = shapely.unary_union(shapely.linestrings(np.concatenate(lines), indices=owner))
@@ -768,6 +768,16 @@ def _green_area(boundary: Sequence[BoundaryPiece], scale: float, closing: Array)
     return max(area, 0.0) if area > -AREA_ROUNDING * scale * scale else area
 
 
-def _polyline_length(points: Array) -> float:
-    d = np.diff(points, axis=0)
-    return float(np.hypot(d[:, 0], d[:, 1]).sum())
+def _total_length(lines: Sequence[Array]) -> float:
+    """Total length of polylines: each one's sum of segment lengths, added up in order.
+
+    One ``hypot`` for the segments of all of them; each line's sum is taken
+    over its own segments alone, as it would be from its own array.
+    """
+    if not lines:
+        return 0.0
+    d = np.diff(np.concatenate(lines), axis=0)
+    seg = np.hypot(d[:, 0], d[:, 1])
+    ends = np.cumsum([len(ln) for ln in lines])
+    # Piece k's segments are seg[ends[k-1] : ends[k] - 1] (the one between pieces is left out).
+    return sum(float(seg[a : b - 1].sum()) for a, b in zip([0, *ends[:-1].tolist()], ends.tolist()))

@@ -42,7 +42,7 @@ from .meetings import (
     arc_end_junctions,
     arc_meetings,
     arc_param,
-    curve_arc_params,
+    curve_arc_hits,
     curve_boxes_near,
     curve_meetings,
     intersection_params,
@@ -256,11 +256,11 @@ def split_into_pieces(
         others = arc_idx if own < 0 else [k for k in arc_idx if label[k] != own]
         other_arcs = [c for k in others if isinstance(c := curves[k], Arc)]
         batch = [c for a in members_of if isinstance(c := curves[a], ParamCurve)]
-        for a, per_arc in zip(members_of, curve_arc_params(batch, other_arcs, scale)):
-            for k, hits in zip(others, per_arc):
-                for ta, tb in hits:
-                    cuts[a].append(ta)
-                    cuts[k].append(tb)
+        for (m, i), hits in curve_arc_hits(batch, other_arcs, scale).items():
+            a, k = members_of[m], others[i]
+            for ta, tb in hits:
+                cuts[a].append(ta)
+                cuts[k].append(tb)
     # Self-crossings and meetings of curves that are not circles, refined together.
     param_idx = [k for k, c in enumerate(curves) if isinstance(c, ParamCurve)]
     params = [c for c in curves if isinstance(c, ParamCurve)]

@@ -65,6 +65,7 @@ __all__ = [
     "arc_meetings",
     "arc_param",
     "curve_boxes_near",
+    "curve_arc_hits",
     "curve_arc_params",
     "curve_curve_params",
     "curve_meetings",
@@ -591,6 +592,20 @@ def curve_arc_params(
     meetings ``(t_curve, t_arc)`` with each arc.
     """
     out: list[list[list[tuple[float, float]]]] = [[[] for _ in arcs] for _ in curves]
+    for (k, i), hits in curve_arc_hits(curves, arcs, scale).items():
+        out[k][i] = hits
+    return out
+
+
+def curve_arc_hits(
+    curves: Sequence[ParamCurve], arcs: Sequence[Arc], scale: float
+) -> dict[tuple[int, int], list[tuple[float, float]]]:
+    """:func:`curve_arc_params` where there are meetings: ``{(curve, arc): [(t_curve, t_arc)]}``.
+
+    The keys in increasing order (curve, then arc); a pair that does not
+    meet has none.
+    """
+    out: dict[tuple[int, int], list[tuple[float, float]]] = {}
     if not arcs or not curves:
         return out
     batch = CurveBatch(curves)
@@ -674,11 +689,11 @@ def curve_arc_params(
         # accept angles a little past the ends, where rounding puts them.
         if not _on_arc(arc, phi, JUNCTION_TOL):
             continue
-        hits = out[k][i]
+        hits = out.setdefault((k, i), [])
         if any(abs(t - s0) < HIT_PARAM_TOL for s0, _ in hits):
             continue
         hits.append((t, _to_param(arc, phi)))
-    return out
+    return {key: out[key] for key in sorted(out)}
 
 
 def intersection_params(a: Curve, b: Curve, scale: float) -> list[tuple[float, float]]:

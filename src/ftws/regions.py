@@ -164,8 +164,15 @@ def _distance_to_curves(
         pi, ci = np.nonzero(np.hypot(gap[..., 0], gap[..., 1]) <= within)
         near = np.full((len(points), len(others)), np.inf)
         if len(pi):
-            lines = np.array([shapely.linestrings(p) for p in polys])
-            near[pi, ci] = shapely.distance(shapely.points(points[pi]), lines[ci])
+            owner = np.repeat(np.arange(len(polys)), [len(p) for p in polys])
+            lines = shapely.linestrings(np.concatenate(polys), indices=owner)
+            # One point geometry per point (a point is paired with several curves).
+            paired = np.zeros(len(points), dtype=bool)
+            paired[pi] = True
+            used = np.flatnonzero(paired)
+            geoms = np.empty(len(points), dtype=object)
+            geoms[used] = shapely.points(points[used])
+            near[pi, ci] = shapely.distance(geoms[pi], lines[ci])
         out[:, others] = near
     return out
 

@@ -28,11 +28,11 @@ import numpy as np
 import numpy.typing as npt
 
 from . import validation as check
-from .angles import in_interval, interval_offset
+from .angles import interval_offset
 from .kinematics import ik_2r
 from .names import FAILURE_TOLERANT, PRE_FAILURE, check_region_name, locked_joint
 from .robot import JointLimits, Robot
-from .tolerances import GOLDEN
+from .tolerances import GOLDEN, TWO_PI
 
 __all__ = [
     "locked_configurations",
@@ -129,9 +129,20 @@ def _locked_branches(
         ja, jb = 1, 2
     else:  # pragma: no cover - callers pass 1, 2 or 3
         raise ValueError(f"locked joint must be 1, 2 or 3, got {locked!r}")
-    ra, rb = ranges[ja - 1], ranges[jb - 1]
-    good = in_interval(qa, ra.lower, ra.span) & in_interval(qb, rb.lower, rb.span)
-    return np.asarray(ok, dtype=bool)[..., None] & good, (qa, qb, ja, jb)
+    reach = np.asarray(ok, dtype=bool)[..., None]
+    good = _within(qa, ranges[ja - 1], reach) & _within(qb, ranges[jb - 1], reach)
+    return reach & good, (qa, qb, ja, jb)
+
+
+def _within(q: Array, lim: JointLimits, where: BoolArray) -> BoolArray:
+    """:func:`~ftws.angles.in_interval` of ``q`` on ``lim`` where ``where`` holds (else anything).
+
+    Angles elsewhere are NaN (unreachable branches) and are replaced before
+    the ``mod``, which is slow on NaN; the others get in_interval's operations.
+    """
+    if lim.span >= TWO_PI:
+        return np.ones(q.shape, dtype=bool)
+    return np.mod(np.where(where, q - lim.lower, 0.0), TWO_PI) <= lim.span
 
 
 def _cos_roots(phi: Array, c: Array) -> Array:

@@ -28,7 +28,6 @@ import numpy as np
 import numpy.typing as npt
 
 from . import validation as check
-from .angles import interval_offset
 from .kinematics import ik_2r
 from .names import FAILURE_TOLERANT, PRE_FAILURE, check_region_name, locked_joint
 from .robot import JointLimits, Robot
@@ -275,8 +274,11 @@ def _subintervals(
     ``ok`` (N, M): whether the held angle works throughout the sub-interval.
     """
     span = interval.span
-    u = interval_offset(_breakpoints(links, pts, locked, ranges), interval.lower)
-    u = np.where((u > 0) & (u < span), u, np.nan)
+    # interval_offset of the breakpoints (NaN where there is none), inside (0, span).
+    u = _breakpoints(links, pts, locked, ranges) - interval.lower
+    known = np.isfinite(u)
+    u = np.mod(np.where(known, u, 0.0), TWO_PI)  # np.mod is slow on NaN
+    u = np.where(known & (u > 0) & (u < span), u, np.nan)
     n = len(pts)
     u = np.concatenate([np.zeros((n, 1)), u, np.full((n, 1), span)], axis=1)
     u.sort(axis=1)  # NaN sorts last

@@ -148,9 +148,11 @@ def _cos_roots(phi: Array, c: Array) -> Array:
     """Solutions ``theta`` of ``cos(theta - phi) = c``, shape ``c.shape + (2,)``, NaN where none."""
     with np.errstate(invalid="ignore"):
         ok = np.isfinite(c) & (np.abs(c) <= 1.0)
-        d = np.arccos(np.clip(np.where(ok, c, 0.0), -1.0, 1.0))
-    roots = np.stack([phi + d, phi - d], axis=-1)
-    return np.where(ok[..., None], roots, np.nan)
+        d = np.arccos(np.where(ok, c, 0.0))  # within [-1, 1]
+    roots = np.empty(np.broadcast_shapes(phi.shape, c.shape) + (2,))
+    roots[..., 0] = np.where(ok, phi + d, np.nan)
+    roots[..., 1] = np.where(ok, phi - d, np.nan)
+    return roots
 
 
 def _safe_div(num: Array, den: Array) -> Array:

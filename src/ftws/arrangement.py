@@ -341,10 +341,13 @@ def split_into_pieces(
             & (np.abs(np.mod(mid[:, None] - mid[None, :] + math.pi, TWO_PI) - math.pi) < tol)
             & (np.abs(span[:, None] - span[None, :]) < tol)
         )
-        seen = np.zeros(len(at), dtype=bool)
-        for i in range(len(at)):
-            if (same[i] & seen).any():
-                drop[at[i]] = True  # the same piece of a coincident arc
+        # In order, a piece is dropped where an earlier kept one is the same piece
+        # of a coincident arc; one with no earlier same piece at all is kept.
+        earlier = np.tril(same, -1)
+        seen = ~earlier.any(axis=1)
+        for i in np.flatnonzero(~seen).tolist():
+            if (earlier[i, :i] & seen[:i]).any():
+                drop[at[i]] = True
             else:
                 seen[i] = True
     return [

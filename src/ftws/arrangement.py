@@ -54,6 +54,7 @@ from .tolerances import (
     COPY_SAMPLES,
     COPY_TOL,
     FEW_CUTS,
+    FEW_SAME_PIECES,
     MERGE_TOL,
     SAME_PIECE_ANGLE,
     SAME_PIECE_FRACTION,
@@ -342,12 +343,21 @@ def split_into_pieces(
             & (np.abs(span[:, None] - span[None, :]) < tol)
         )
         # In order, a piece is dropped where an earlier kept one is the same piece
-        # of a coincident arc; one with no earlier same piece at all is kept.
-        earlier = np.tril(same, -1)
-        seen = ~earlier.any(axis=1)
-        for i in np.flatnonzero(~seen).tolist():
-            if (earlier[i, :i] & seen[:i]).any():
-                drop[at[i]] = True
+        # of a coincident arc. Of many, one with no earlier same piece at all is
+        # kept without the loop (which then only decides the others).
+        if len(at) > FEW_SAME_PIECES:
+            earlier = np.tril(same, -1)
+            seen = ~earlier.any(axis=1)
+            for i in np.flatnonzero(~seen).tolist():
+                if (earlier[i, :i] & seen[:i]).any():
+                    drop[at[i]] = True
+                else:
+                    seen[i] = True
+            continue
+        seen = np.zeros(len(at), dtype=bool)
+        for i in range(len(at)):
+            if (same[i] & seen).any():
+                drop[at[i]] = True  # the same piece of a coincident arc
             else:
                 seen[i] = True
     return [

@@ -509,15 +509,24 @@ def split_where_tests_change(
     return out
 
 
-def _snap_ends(lines: list[Array], tol: float) -> None:
-    """Make piece ends that meet share exactly one coordinate (in place)."""
-    ends = np.array([ln[0] for ln in lines] + [ln[-1] for ln in lines])
-    parent = np.arange(len(ends))
+def _snapped_points(lines: Sequence[Array], tol: float) -> tuple[Array, npt.NDArray[np.intp]]:
+    """The lines' points in one array, ends that meet made exactly one coordinate.
+
+    Returns the points and the line of each. Ends within ``tol`` are joined
+    (union-find, the smallest index the root) and each takes its root's
+    coordinates.
+    """
+    sizes = np.array([len(ln) for ln in lines], dtype=np.intp)
+    points = np.concatenate(lines)
+    last = np.cumsum(sizes) - 1
+    first = last - sizes + 1
+    ends = np.concatenate([points[first], points[last]])
+    parent = list(range(len(ends)))
 
     def find(a: int) -> int:
         while parent[a] != a:
             parent[a] = parent[parent[a]]
-            a = int(parent[a])
+            a = parent[a]
         return a
 
     if len(ends) <= 2 * DENSE_PAIRS:
@@ -531,11 +540,11 @@ def _snap_ends(lines: list[Array], tol: float) -> None:
         ra, rb = find(a), find(b)
         if ra != rb:
             parent[max(ra, rb)] = min(ra, rb)
-    roots = np.array([find(a) for a in range(len(ends))])
+    roots = np.array([find(a) for a in range(len(ends))], dtype=np.intp)
     n = len(lines)
-    for k, ln in enumerate(lines):
-        ln[0] = ends[roots[k]]
-        ln[-1] = ends[roots[k + n]]
+    points[first] = ends[roots[:n]]
+    points[last] = ends[roots[n:]]  # after the first: a one-point line takes its end's root
+    return points, np.repeat(np.arange(n), sizes)
 
 
 def polygons_from_boundary(
@@ -547,14 +556,10 @@ def polygons_from_boundary(
     """
     if not boundary:
         return shapely.Polygon(), 0.0
-    lines = [
-        ln.copy()
-        for ln in _piece_polylines(boundary, range(len(boundary)), [max_error] * len(boundary))
-    ]
+    lines = _piece_polylines(boundary, range(len(boundary)), [max_error] * len(boundary))
     length = _total_length(lines)
-    _snap_ends(lines, SNAP_TOL * scale)
-    owner = np.repeat(np.arange(len(lines)), [len(ln) for ln in lines])
-    noded = shapely.unary_union(shapely.linestrings(np.concatenate(lines), indices=owner))
+    points, owner = _snapped_points(lines, SNAP_TOL * scale)
+    noded = shapely.unary_union(shapely.linestrings(points, indices=owner))
     faces = shapely.get_parts(shapely.polygonize(shapely.get_parts(noded)))
     faces = faces[shapely.area(faces) > 0]
     if len(faces) == 0:

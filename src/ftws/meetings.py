@@ -779,21 +779,12 @@ def arc_meetings(
         pa = arc_param(np.arctan2(py - cy[i], px - cx[i]), phi0[i], span[i])
         pb = arc_param(np.arctan2(py - cy[j], px - cx[j]), phi0[j], span[j])
         keep &= np.isfinite(pa) & np.isfinite(pb)
-        _add_cuts(
-            cuts, index, np.concatenate([i[keep], j[keep]]), np.concatenate([pa[keep], pb[keep]])
-        )
+        for a, b, sa, sb in zip(
+            i[keep].tolist(), j[keep].tolist(), pa[keep].tolist(), pb[keep].tolist()
+        ):
+            cuts[index[a]].append(sa)
+            cuts[index[b]].append(sb)
     return groups
-
-
-def _add_cuts(cuts: list[list[float]], index: Sequence[int], arc: IntArray, values: Array) -> None:
-    """Append ``values[m]`` to the cuts of arc ``arc[m]``: one extend per arc, in their order."""
-    if len(arc) == 0:
-        return
-    order = np.argsort(arc, kind="stable")
-    arc, values = arc[order], values[order]
-    starts = np.flatnonzero(np.concatenate([[True], arc[1:] != arc[:-1]]))
-    for a, chunk in zip(arc[starts].tolist(), np.split(values, starts[1:])):
-        cuts[index[a]].extend(chunk.tolist())
 
 
 def arc_end_junctions(
@@ -830,7 +821,8 @@ def arc_end_junctions(
         return
     param = arc_param(np.arctan2(dy[k, e], dx[k, e]), phi0[k], span[k])
     keep = np.isfinite(param)
-    _add_cuts(cuts, index, k[keep], param[keep])
+    for a, t in zip(k[keep].tolist(), param[keep].tolist()):
+        cuts[index[a]].append(t)
 
 
 def arc_param(phi: Array, phi0: Array | float, span: Array | float) -> Array:

@@ -616,7 +616,13 @@ def curve_arc_hits(
     pair = owner[:-1] == owner[1:]  # samples k and k + 1 lie on one curve
     cen = np.array([arc.center for arc in arcs])
     rad = np.array([arc.radius for arc in arcs])
-    vals = np.hypot(pts[:, None, 0] - cen[None, :, 0], pts[:, None, 1] - cen[None, :, 1]) - rad
+    # Signed distances of every sample to every circle, and their signs and sizes,
+    # each made once (in place where it can: these arrays are samples x arcs).
+    vals = pts[:, None, 0] - cen[None, :, 0]
+    np.hypot(vals, pts[:, None, 1] - cen[None, :, 1], out=vals)
+    vals -= rad
+    sign = np.sign(vals)
+    absv = np.abs(vals)
     on = MEETING_TOL * scale
     n_arcs = len(arcs)
 
@@ -629,20 +635,20 @@ def curve_arc_hits(
     found_t: list[Array] = []
     found_i: list[IntArray] = []
     found_c: list[IntArray] = []
-    ki, ai = np.nonzero(np.abs(vals) <= on)
+    zero = absv <= on
+    ki, ai = np.nonzero(zero)
     found_t.append(ts[ki])
     found_i.append(ai)
     found_c.append(owner[ki])
     # Brackets of sign changes for the root finder: (lo, hi, g(lo), g(hi), arc index).
     brackets: list[tuple[Array, Array, Array, Array, IntArray]] = []
-    ki, ai = np.nonzero((np.sign(vals[:-1]) * np.sign(vals[1:]) < 0) & pair[:, None])
+    ki, ai = np.nonzero((sign[:-1] * sign[1:] < 0) & pair[:, None])
     if len(ki):
         brackets.append(
             (ts[ki], ts[ki + 1], vals[ki, ai], vals[ki + 1, ai], owner[ki] * n_arcs + ai)
         )
     # A sample on the circle (often the curve's end, where it meets the arc) hides
     # a crossing between it and its neighbour: sample such intervals finer.
-    zero = np.abs(vals) <= on
     ki, ai = np.nonzero((zero[:-1] ^ zero[1:]) & pair[:, None])
     if len(ki):
         frac = np.linspace(0.0, 1.0, ZERO_END_SAMPLES + 2)
@@ -655,14 +661,13 @@ def curve_arc_hits(
             idx = owner[ki[r]] * n_arcs + ai[r]
             brackets.append((tt[r, c], tt[r, c + 1], gv[r, c], gv[r, c + 1], idx))
     # Near-zero local minima of |g| (tangencies) for the multi-section search.
-    absv = np.abs(vals)
     gk = np.zeros(0, dtype=np.intp)
     ga = np.zeros(0, dtype=np.intp)
     if len(ts) > 2:
         mid_ok = (
             (absv[1:-1] <= absv[:-2])
             & (absv[1:-1] <= absv[2:])
-            & (np.sign(vals[:-2]) == np.sign(vals[2:]))
+            & (sign[:-2] == sign[2:])
             & (absv[1:-1] < TOUCH_SEED_TOL * scale)
             & (pair[:-1] & pair[1:])[:, None]
         )

@@ -28,7 +28,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .angles import interval_offset
-from .batches import CurveBatch
+from .batches import CurveBatch, linspaces
 from .curves import (
     Arc,
     ConfigFunction,
@@ -42,7 +42,7 @@ from .meetings import (
     arc_end_junctions,
     arc_meetings,
     arc_param,
-    curve_arc_params,
+    curve_arc_hits,
     curve_boxes_near,
     curve_meetings,
     intersection_params,
@@ -54,6 +54,7 @@ from .tolerances import (
     COPY_SAMPLES,
     COPY_TOL,
     FEW_CUTS,
+    FEW_SAME_PIECES,
     MERGE_TOL,
     SAME_PIECE_ANGLE,
     SAME_PIECE_FRACTION,
@@ -100,6 +101,7 @@ def without_arc_copies(curves: list[Curve], scale: float) -> list[Curve]:
     slack = near / np.maximum(rad, near)
 
     cen2 = np.einsum("ij,ij->i", cen, cen)
+    rad2 = rad**2
     # |d**2 - r**2| <= (2 r + near) near on a circle; the matrix product's rounding
     # (1e-16 of the squares) is far below the margin added to that.
     ring = (2 * rad + near) * near + 4 * near * (rad + near) + 1e-12 * scale * scale
@@ -113,8 +115,15 @@ def without_arc_copies(curves: list[Curve], scale: float) -> list[Curve]:
         if len(finite) == 0:
             return out
         p = pts[finite]
-        d2 = np.einsum("ij,ij->i", p, p)[:, None] - 2.0 * (p @ cen.T) + cen2[None]
-        fi, ai = np.nonzero(np.abs(d2 - rad[None] ** 2) <= ring[None])
+        # |p|**2 - 2 p.c + |c|**2 - r**2, in place (the same operations in the
+        # same order; a fresh array per step cost more than the arithmetic).
+        d2 = p @ cen.T
+        d2 *= -2.0
+        d2 += np.einsum("ij,ij->i", p, p)[:, None]
+        d2 += cen2[None]
+        d2 -= rad2[None]
+        np.abs(d2, out=d2)
+        fi, ai = np.nonzero(d2 <= ring[None])
         if len(fi) == 0:
             return out
         d = p[fi] - cen[ai]
@@ -130,7 +139,7 @@ def without_arc_copies(curves: list[Curve], scale: float) -> list[Curve]:
         return curves
     # Every curve's samples in one evaluation per family.
     batch = CurveBatch(params)
-    ts_all = np.concatenate([np.linspace(c.t0, c.t1, COPY_SAMPLES) for c in params])
+    ts_all = linspaces([c.t0 for c in params], [c.t1 for c in params], COPY_SAMPLES)
     rows = np.repeat(np.arange(len(params), dtype=np.intp), COPY_SAMPLES)
     pts_flat = batch.points(ts_all, rows)
     on_all = on_an_arc(pts_flat).reshape(len(params), COPY_SAMPLES)
@@ -144,21 +153,21 @@ def without_arc_copies(curves: list[Curve], scale: float) -> list[Curve]:
     t_off: list[float] = []
     owner: list[int] = []
     n = COPY_SAMPLES
+    # Every curve at once: a stretch is copied where two neighbouring samples lie
+    # on an arc (one alone is a crossing or a touch, not a copy).
+    finite_all = np.asarray(np.isfinite(pts_all).all(axis=2), dtype=bool)
+    on_all &= finite_all
+    run_all = np.zeros_like(on_all)
+    run_all[:, 1:-1] = on_all[:, 1:-1] & (on_all[:, :-2] | on_all[:, 2:])
+    run_all[:, 0] = on_all[:, 0] & on_all[:, 1]
+    run_all[:, -1] = on_all[:, -1] & on_all[:, -2]
+    copied = np.asarray(run_all.any(axis=1), dtype=bool)
     for k in range(len(params)):
-        ts, pts = ts_all[k], pts_all[k]
-        finite = np.all(np.isfinite(pts), axis=1)
-        if not finite.any():
+        ts = ts_all[k]
+        if not copied[k]:
             plans.append(None)
             continue
-        on = on_all[k] & finite
-        # A stretch is copied where two neighbouring samples lie on an arc (one
-        # alone is a crossing or a touch, not a copy).
-        run = on & (np.roll(on, 1) | np.roll(on, -1))
-        run[0] = on[0] and on[1]
-        run[-1] = on[-1] and on[-2]
-        if not run.any():
-            plans.append(None)
-            continue
+        run: npt.NDArray[np.bool_] = run_all[k]
         off = np.concatenate([[False], ~run, [False]]).astype(np.int8)
         edges = np.diff(off)
         stretches = list(
@@ -248,11 +257,11 @@ def split_into_pieces(
         others = arc_idx if own < 0 else [k for k in arc_idx if label[k] != own]
         other_arcs = [c for k in others if isinstance(c := curves[k], Arc)]
         batch = [c for a in members_of if isinstance(c := curves[a], ParamCurve)]
-        for a, per_arc in zip(members_of, curve_arc_params(batch, other_arcs, scale)):
-            for k, hits in zip(others, per_arc):
-                for ta, tb in hits:
-                    cuts[a].append(ta)
-                    cuts[k].append(tb)
+        for (m, i), hits in curve_arc_hits(batch, other_arcs, scale).items():
+            a, k = members_of[m], others[i]
+            for ta, tb in hits:
+                cuts[a].append(ta)
+                cuts[k].append(tb)
     # Self-crossings and meetings of curves that are not circles, refined together.
     param_idx = [k for k, c in enumerate(curves) if isinstance(c, ParamCurve)]
     params = [c for c in curves if isinstance(c, ParamCurve)]
@@ -333,6 +342,18 @@ def split_into_pieces(
             & (np.abs(np.mod(mid[:, None] - mid[None, :] + math.pi, TWO_PI) - math.pi) < tol)
             & (np.abs(span[:, None] - span[None, :]) < tol)
         )
+        # In order, a piece is dropped where an earlier kept one is the same piece
+        # of a coincident arc. Of many, one with no earlier same piece at all is
+        # kept without the loop (which then only decides the others).
+        if len(at) > FEW_SAME_PIECES:
+            earlier = np.tril(same, -1)
+            seen = ~earlier.any(axis=1)
+            for i in np.flatnonzero(~seen).tolist():
+                if (earlier[i, :i] & seen[:i]).any():
+                    drop[at[i]] = True
+                else:
+                    seen[i] = True
+            continue
         seen = np.zeros(len(at), dtype=bool)
         for i in range(len(at)):
             if (same[i] & seen).any():

@@ -20,6 +20,7 @@ Angles and arc parameters are in radians.
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Callable, Sequence
 
@@ -27,7 +28,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .angles import angle_offset
-from .batches import CurveBatch, prefetch_coarse
+from .batches import CurveBatch, prefetch_coarse, prefetch_coarser
 from .curves import Arc, Curve, ParamCurve
 from .tolerances import (
     ANGLE_TOL,
@@ -64,6 +65,7 @@ __all__ = [
     "arc_meetings",
     "arc_param",
     "curve_boxes_near",
+    "curve_arc_hits",
     "curve_arc_params",
     "curve_curve_params",
     "curve_meetings",
@@ -115,6 +117,14 @@ def _on_arc(arc: Arc, t: float, slack: float = ANGLE_TOL) -> bool:
     return u <= arc.span + slack or u >= TWO_PI - slack
 
 
+def _to_params(t: Array, k: IntArray, phi0: Array, span: Array) -> list[float]:
+    """:func:`_to_param` of angles ``t[m]`` on arcs ``k[m]`` (starts and spans given), at once."""
+    u = np.mod(t - phi0[k], TWO_PI)
+    u = np.where((u > span[k]) & (u - span[k] > TWO_PI - u), 0.0, u)
+    out: list[float] = (phi0[k] + np.minimum(u, span[k])).tolist()
+    return out
+
+
 def _to_param(arc: Arc, t: float) -> float:
     """Map an angle onto ``[t0, t1]`` of the arc (clamped to the nearer end when off it)."""
     u = angle_offset(t, arc.phi0)
@@ -129,7 +139,8 @@ def _nearest_on_segments(points: Array, a0: Array, a1: Array) -> Array:
     len2 = np.einsum("ij,ij->i", d, d)
     rel = points[:, None, :] - a0[None]
     with np.errstate(divide="ignore", invalid="ignore"):
-        u = np.clip(np.einsum("nij,ij->ni", rel, d) / np.where(len2 > 0, len2, 1.0), 0.0, 1.0)
+        u = np.einsum("nij,ij->ni", rel, d) / np.where(len2 > 0, len2, 1.0)
+        u = np.minimum(np.maximum(u, 0.0), 1.0)  # np.clip's values, without its overhead
     foot = a0[None] + u[..., None] * d[None]
     dist = np.hypot(points[:, None, 0] - foot[..., 0], points[:, None, 1] - foot[..., 1])
     return dist.min(axis=1)
@@ -139,11 +150,14 @@ def prefetch_samples(curves: Sequence[ParamCurve], scale: float) -> None:
     """Sample every curve for the meeting searches at once (one call per family and round).
 
     The finest of the searches' coarse polylines is sampled for all curves
-    together (:func:`~ftws.curves.prefetch_coarse`); the coarser ones then
-    reuse its points.
+    together (:func:`~ftws.batches.prefetch_coarse`); the coarser ones then
+    look up its points, all curves side by side too
+    (:func:`~ftws.batches.prefetch_coarser`).
     """
-    finest = min(ARC_COARSE_ERROR, CURVE_COARSE_ERROR, SELF_COARSE_ERROR)
-    prefetch_coarse(curves, finest * scale)
+    errors = sorted({ARC_COARSE_ERROR, CURVE_COARSE_ERROR, SELF_COARSE_ERROR})
+    prefetch_coarse(curves, errors[0] * scale)
+    for error in errors[1:]:
+        prefetch_coarser(curves, error * scale)
 
 
 def curve_boxes_near(curves: Sequence[Curve], scale: float) -> npt.NDArray[np.bool_]:
@@ -180,23 +194,17 @@ def curve_curve_params(a: ParamCurve, b: ParamCurve, scale: float) -> list[tuple
 def _polyline_data(curve: ParamCurve, scale: float) -> tuple[Array, ...]:
     """A curve's coarse polyline for the pair seeds and what every pair needs of it.
 
-    ``(ts, pts, lo, hi, step, s0, s1, seg_lo, seg_hi)``: samples, points, the
-    box, the longest chord, the chords' ends and their boxes.
+    ``(ts, pts, lo, hi, step, s0, s1, seg_lo, seg_hi, x, y, seg_lo_x, seg_lo_y,
+    seg_hi_x, seg_hi_y)``: samples, points, the box, the longest chord, the
+    chords' ends and their boxes, and the coordinates of the points and of the
+    chords' boxes as columns (for the box tests, one coordinate at a time).
     """
     ts, pts = _coarse(curve, CURVE_COARSE_ERROR * scale)
     step = float(np.hypot(*np.diff(pts, axis=0).T).max()) if len(pts) > 1 else 0.0
     s0, s1 = pts[:-1], pts[1:]
-    return (
-        ts,
-        pts,
-        pts.min(0),
-        pts.max(0),
-        np.array(step),
-        s0,
-        s1,
-        np.minimum(s0, s1),
-        np.maximum(s0, s1),
-    )
+    seg_lo, seg_hi = np.minimum(s0, s1), np.maximum(s0, s1)
+    columns = [a[:, c].copy() for a in (pts, seg_lo, seg_hi) for c in (0, 1)]
+    return (ts, pts, pts.min(0), pts.max(0), np.array(step), s0, s1, seg_lo, seg_hi, *columns)
 
 
 def _pair_seeds(da: tuple[Array, ...], db: tuple[Array, ...], scale: float) -> tuple[Array, Array]:
@@ -206,8 +214,8 @@ def _pair_seeds(da: tuple[Array, ...], db: tuple[Array, ...], scale: float) -> t
     """
     none = np.zeros(0)
     coarse = CURVE_COARSE_ERROR * scale
-    ta, pa, lo_a, hi_a, step, _, _, _, _ = da
-    tb, pb, lo_b, hi_b, _, s0, s1, seg_lo, seg_hi = db
+    ta, pa, lo_a, hi_a, step, _, _, _, _, pax, pay, _, _, _, _ = da
+    tb, pb, lo_b, hi_b, _, s0, s1, _, _, _, _, slox, sloy, shix, shiy = db
     # Cheap rejection: bounding boxes apart.
     if (lo_a > hi_b + 2 * coarse).any() or (lo_b > hi_a + 2 * coarse).any():
         return none, none
@@ -216,10 +224,13 @@ def _pair_seeds(da: tuple[Array, ...], db: tuple[Array, ...], scale: float) -> t
     # of b within `reach` of a's box can be nearer than `reach` to a point of a:
     # the others keep an infinite distance (a near point's far neighbours stay
     # farther than it, so the seeds are the same).
-    points = np.flatnonzero(np.all((pa >= lo_b - reach) & (pa <= hi_b + reach), axis=1))
+    blo, bhi = lo_b - reach, hi_b + reach
+    inside = (pax >= blo[0]) & (pax <= bhi[0]) & (pay >= blo[1]) & (pay <= bhi[1])
+    points = np.flatnonzero(inside)
     if len(points) == 0:
         return none, none
-    segs = np.all((seg_hi >= lo_a - reach) & (seg_lo <= hi_a + reach), axis=1)
+    alo, ahi = lo_a - reach, hi_a + reach
+    segs = (shix >= alo[0]) & (slox <= ahi[0]) & (shiy >= alo[1]) & (sloy <= ahi[1])
     if not segs.any():
         return none, none
     dist = np.full(len(pa), np.inf)
@@ -303,18 +314,40 @@ def _chord_pairs(p0: Array, p1: Array, eps: float) -> tuple[IntArray, IntArray]:
     starts = np.arange(0, m, size)
     blo = np.minimum.reduceat(lo, starts, axis=0)
     bhi = np.maximum.reduceat(hi, starts, axis=0)
-    bi, bj = np.triu_indices(len(starts))
+    bi, bj = _triu(len(starts), 0)
     near = np.all((blo[bi] <= bhi[bj]) & (blo[bj] <= bhi[bi]), axis=1)
     bi, bj = bi[near], bj[near]
-    oi, oj = np.divmod(np.arange(size * size), size)
+    oi, oj = _block_offsets(size)
     i = (starts[bi][:, None] + oi[None]).ravel()
     j = (starts[bj][:, None] + oj[None]).ravel()
     keep = (j < m) & (j >= i + 2)
     i, j = i[keep], j[keep]
-    keep = np.all((lo[i] <= hi[j]) & (lo[j] <= hi[i]), axis=1)
+    # The boxes of chords i and j overlap, one coordinate at a time (columns).
+    lox, loy, hix, hiy = lo[:, 0].copy(), lo[:, 1].copy(), hi[:, 0].copy(), hi[:, 1].copy()
+    keep = (lox[i] <= hix[j]) & (lox[j] <= hix[i])
+    keep &= loy[i] <= hiy[j]
+    keep &= loy[j] <= hiy[i]
     i, j = i[keep], j[keep]
     order = np.lexsort((j, i))
     return i[order], j[order]
+
+
+@functools.lru_cache(maxsize=256)
+def _triu(n: int, k: int) -> tuple[IntArray, IntArray]:
+    """``np.triu_indices(n, k)``, made once per size (read only)."""
+    i, j = np.triu_indices(n, k)
+    i.flags.writeable = False
+    j.flags.writeable = False
+    return i, j
+
+
+@functools.lru_cache(maxsize=8)
+def _block_offsets(size: int) -> tuple[IntArray, IntArray]:
+    """Row and column of every entry of a ``size`` x ``size`` block, flat (read only)."""
+    oi, oj = np.divmod(np.arange(size * size), size)
+    oi.flags.writeable = False
+    oj.flags.writeable = False
+    return oi, oj
 
 
 def self_crossing_params(a: ParamCurve, scale: float) -> list[float]:
@@ -491,21 +524,26 @@ def _roots_and_minima(
             break
         parts_t: list[Array] = []
         parts_i: list[IntArray] = []
+        n_live = 0
         if rooting:
             den = ghi - glo
             t = np.where(
                 den != 0, (lo * ghi - hi * glo) / np.where(den != 0, den, 1.0), 0.5 * (lo + hi)
             )
             t = np.clip(t, np.minimum(lo, hi), np.maximum(lo, hi))
-            parts_t.append(t)
-            parts_i.append(ridx)
+            # Only the live brackets are evaluated (a frozen one ignores its value).
+            live_at = np.flatnonzero(~done)
+            n_live = len(live_at)
+            parts_t.append(t[live_at])
+            parts_i.append(ridx[live_at])
         if minimise:
             xs = mlo[:, None] + frac[None, :] * (mhi - mlo)[:, None]
             parts_t.append(xs.ravel())
             parts_i.append(np.repeat(idx_min, SECTIONS))
         gall = g(np.concatenate(parts_t), np.concatenate(parts_i))
         if rooting:
-            gt = gall[:n_r]
+            gt = glo.copy()
+            gt[live_at] = gall[:n_live]
             same_lo = np.sign(gt) == np.sign(glo)
             live = ~done
             # Move the end on the side of the new point; halve the stale end's value (Illinois).
@@ -523,7 +561,7 @@ def _roots_and_minima(
             done |= (np.abs(hi - lo) < ROOT_PARAM_TOL) | (gt == 0)
         if minimise:
             # Keep the two sub-intervals beside the smallest |g| (8 times narrower).
-            gm = gall[n_r:] if rooting else gall
+            gm = gall[n_live:]
             j = np.argmin(np.abs(gm.reshape(n_m, SECTIONS)), axis=1)
             nlo = np.where(j > 0, xs[rows, np.maximum(j - 1, 0)], mlo)
             mhi = np.where(j < SECTIONS - 1, xs[rows, np.minimum(j + 1, SECTIONS - 1)], mhi)
@@ -554,6 +592,20 @@ def curve_arc_params(
     meetings ``(t_curve, t_arc)`` with each arc.
     """
     out: list[list[list[tuple[float, float]]]] = [[[] for _ in arcs] for _ in curves]
+    for (k, i), hits in curve_arc_hits(curves, arcs, scale).items():
+        out[k][i] = hits
+    return out
+
+
+def curve_arc_hits(
+    curves: Sequence[ParamCurve], arcs: Sequence[Arc], scale: float
+) -> dict[tuple[int, int], list[tuple[float, float]]]:
+    """:func:`curve_arc_params` where there are meetings: ``{(curve, arc): [(t_curve, t_arc)]}``.
+
+    The keys in increasing order (curve, then arc); a pair that does not
+    meet has none.
+    """
+    out: dict[tuple[int, int], list[tuple[float, float]]] = {}
     if not arcs or not curves:
         return out
     batch = CurveBatch(curves)
@@ -564,7 +616,13 @@ def curve_arc_params(
     pair = owner[:-1] == owner[1:]  # samples k and k + 1 lie on one curve
     cen = np.array([arc.center for arc in arcs])
     rad = np.array([arc.radius for arc in arcs])
-    vals = np.hypot(pts[:, None, 0] - cen[None, :, 0], pts[:, None, 1] - cen[None, :, 1]) - rad
+    # Signed distances of every sample to every circle, and their signs and sizes,
+    # each made once (in place where it can: these arrays are samples x arcs).
+    vals = pts[:, None, 0] - cen[None, :, 0]
+    np.hypot(vals, pts[:, None, 1] - cen[None, :, 1], out=vals)
+    vals -= rad
+    sign = np.sign(vals)
+    absv = np.abs(vals)
     on = MEETING_TOL * scale
     n_arcs = len(arcs)
 
@@ -577,20 +635,20 @@ def curve_arc_params(
     found_t: list[Array] = []
     found_i: list[IntArray] = []
     found_c: list[IntArray] = []
-    ki, ai = np.nonzero(np.abs(vals) <= on)
+    zero = absv <= on
+    ki, ai = np.nonzero(zero)
     found_t.append(ts[ki])
     found_i.append(ai)
     found_c.append(owner[ki])
     # Brackets of sign changes for the root finder: (lo, hi, g(lo), g(hi), arc index).
     brackets: list[tuple[Array, Array, Array, Array, IntArray]] = []
-    ki, ai = np.nonzero((np.sign(vals[:-1]) * np.sign(vals[1:]) < 0) & pair[:, None])
+    ki, ai = np.nonzero((sign[:-1] * sign[1:] < 0) & pair[:, None])
     if len(ki):
         brackets.append(
             (ts[ki], ts[ki + 1], vals[ki, ai], vals[ki + 1, ai], owner[ki] * n_arcs + ai)
         )
     # A sample on the circle (often the curve's end, where it meets the arc) hides
     # a crossing between it and its neighbour: sample such intervals finer.
-    zero = np.abs(vals) <= on
     ki, ai = np.nonzero((zero[:-1] ^ zero[1:]) & pair[:, None])
     if len(ki):
         frac = np.linspace(0.0, 1.0, ZERO_END_SAMPLES + 2)
@@ -603,14 +661,13 @@ def curve_arc_params(
             idx = owner[ki[r]] * n_arcs + ai[r]
             brackets.append((tt[r, c], tt[r, c + 1], gv[r, c], gv[r, c + 1], idx))
     # Near-zero local minima of |g| (tangencies) for the multi-section search.
-    absv = np.abs(vals)
     gk = np.zeros(0, dtype=np.intp)
     ga = np.zeros(0, dtype=np.intp)
     if len(ts) > 2:
         mid_ok = (
             (absv[1:-1] <= absv[:-2])
             & (absv[1:-1] <= absv[2:])
-            & (np.sign(vals[:-2]) == np.sign(vals[2:]))
+            & (sign[:-2] == sign[2:])
             & (absv[1:-1] < TOUCH_SEED_TOL * scale)
             & (pair[:-1] & pair[1:])[:, None]
         )
@@ -637,11 +694,11 @@ def curve_arc_params(
         # accept angles a little past the ends, where rounding puts them.
         if not _on_arc(arc, phi, JUNCTION_TOL):
             continue
-        hits = out[k][i]
+        hits = out.setdefault((k, i), [])
         if any(abs(t - s0) < HIT_PARAM_TOL for s0, _ in hits):
             continue
         hits.append((t, _to_param(arc, phi)))
-    return out
+    return {key: out[key] for key in sorted(out)}
 
 
 def intersection_params(a: Curve, b: Curve, scale: float) -> list[tuple[float, float]]:
@@ -678,7 +735,7 @@ def arc_meetings(
     r = np.array([a.radius for a in arcs])
     phi0 = np.array([a.phi0 for a in arcs])
     span = np.array([a.span for a in arcs])
-    i, j = np.triu_indices(n, 1)
+    i, j = _triu(n, 1)
     dx, dy = cx[j] - cx[i], cy[j] - cy[i]
     d = np.hypot(dx, dy)
     near = TANGENT_TOL * scale
@@ -696,10 +753,23 @@ def arc_meetings(
     for a, b in zip(same_i, same_j):
         parent[root(a)] = root(b)
     groups = {index[k]: root(k) for k in set(same_i) | set(same_j)}
-    for a, b in zip(same_i, same_j):
-        for ta, tb in _arc_arc_params(arcs[a], arcs[b], scale):
-            cuts[index[a]].append(_to_param(arcs[a], ta))
-            cuts[index[b]].append(_to_param(arcs[b], tb))
+    if same_i:
+        # Arcs on one circle: each split where the other starts or ends, as
+        # _arc_arc_params and _to_param do pair by pair (the same floats: Python's
+        # % on floats is numpy's mod), for all pairs at once.
+        si, sj = i[same], j[same]
+        ends = np.concatenate([phi0[sj], phi0[sj] + span[sj], phi0[si], phi0[si] + span[si]])
+        on = np.concatenate([si, si, sj, sj])  # the arc each end is tested on
+        u = np.mod(ends - phi0[on], TWO_PI)
+        hit = (u <= span[on] + ANGLE_TOL) | (u >= TWO_PI - ANGLE_TOL)
+        t = ends[hit]
+        pair_a = np.concatenate([si, si, si, si])[hit]
+        pair_b = np.concatenate([sj, sj, sj, sj])[hit]
+        for k, v in zip(
+            np.concatenate([pair_a, pair_b]).tolist(),
+            _to_params(np.concatenate([t, t]), np.concatenate([pair_a, pair_b]), phi0, span),
+        ):
+            cuts[index[k]].append(v)
     i, j, dx, dy, d = i[meet], j[meet], dx[meet], dy[meet], d[meet]
     if len(i) == 0:
         return groups
@@ -755,9 +825,9 @@ def arc_end_junctions(
     if len(k) == 0:
         return
     param = arc_param(np.arctan2(dy[k, e], dx[k, e]), phi0[k], span[k])
-    for a, t in zip(k.tolist(), param.tolist()):
-        if math.isfinite(t):
-            cuts[index[a]].append(t)
+    keep = np.isfinite(param)
+    for a, t in zip(k[keep].tolist(), param[keep].tolist()):
+        cuts[index[a]].append(t)
 
 
 def arc_param(phi: Array, phi0: Array | float, span: Array | float) -> Array:

@@ -21,17 +21,17 @@ boundary. Angles are in radians.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 
 import numpy as np
 import numpy.typing as npt
 
 from . import validation as check
-from .angles import in_interval, interval_offset
 from .kinematics import ik_2r
 from .names import FAILURE_TOLERANT, PRE_FAILURE, check_region_name, locked_joint
 from .robot import JointLimits, Robot
-from .tolerances import GOLDEN
+from .tolerances import GOLDEN, TWO_PI
 
 __all__ = [
     "locked_configurations",
@@ -101,7 +101,7 @@ def _locked_branches(
     ``qa``, ``qb`` (N, K, 2) are the angles of the free joints ``ja`` and ``jb``.
     """
     l1, l2, l3 = (float(v) for v in links)
-    x = np.broadcast_to(points[:, None, :], theta.shape + (2,))
+    x = points[:, None, :]  # broadcast against theta by each operation
     if locked == 1:
         base = l1 * np.stack([np.cos(theta), np.sin(theta)], axis=-1)
         a1, a2, ok = ik_2r(l2, l3, x - base)
@@ -128,23 +128,48 @@ def _locked_branches(
         ja, jb = 1, 2
     else:  # pragma: no cover - callers pass 1, 2 or 3
         raise ValueError(f"locked joint must be 1, 2 or 3, got {locked!r}")
-    ra, rb = ranges[ja - 1], ranges[jb - 1]
-    good = in_interval(qa, ra.lower, ra.span) & in_interval(qb, rb.lower, rb.span)
-    return np.asarray(ok, dtype=bool)[..., None] & good, (qa, qb, ja, jb)
+    reach = np.asarray(ok, dtype=bool)[..., None]
+    good = _within(qa, ranges[ja - 1], reach) & _within(qb, ranges[jb - 1], reach)
+    return reach & good, (qa, qb, ja, jb)
+
+
+def _within(q: Array, lim: JointLimits, where: BoolArray) -> BoolArray:
+    """:func:`~ftws.angles.in_interval` of ``q`` on ``lim`` where ``where`` holds (else anything).
+
+    Angles elsewhere are NaN (unreachable branches) and are replaced before
+    the ``mod``, which is slow on NaN; the others get in_interval's operations.
+    """
+    if lim.span >= TWO_PI:
+        return np.ones(q.shape, dtype=bool)
+    return np.mod(np.where(where, q - lim.lower, 0.0), TWO_PI) <= lim.span
 
 
 def _cos_roots(phi: Array, c: Array) -> Array:
     """Solutions ``theta`` of ``cos(theta - phi) = c``, shape ``c.shape + (2,)``, NaN where none."""
     with np.errstate(invalid="ignore"):
         ok = np.isfinite(c) & (np.abs(c) <= 1.0)
-        d = np.arccos(np.clip(np.where(ok, c, 0.0), -1.0, 1.0))
-    roots = np.stack([phi + d, phi - d], axis=-1)
-    return np.where(ok[..., None], roots, np.nan)
+        d = np.arccos(np.where(ok, c, 0.0))  # within [-1, 1]
+    roots = np.empty(np.broadcast_shapes(phi.shape, c.shape) + (2,))
+    roots[..., 0] = np.where(ok, phi + d, np.nan)
+    roots[..., 1] = np.where(ok, phi - d, np.nan)
+    return roots
 
 
 def _safe_div(num: Array, den: Array) -> Array:
     pos = den > 0
     return np.where(pos, num / np.where(pos, den, 1.0), np.nan)
+
+
+@functools.lru_cache(maxsize=4096)
+def _cos_sin(b: float) -> tuple[float, float]:
+    """``np.cos(b)``, ``np.sin(b)`` of a limit (numpy's floats, made once per value)."""
+    return float(np.cos(b)), float(np.sin(b))
+
+
+@functools.lru_cache(maxsize=4096)
+def _angle(w: complex) -> float:
+    """``np.angle(w)`` (numpy's float, made once per value)."""
+    return float(np.angle(w))
 
 
 def _breakpoints(links: Sequence[float], points: Array, locked: int, ranges: Ranges) -> Array:
@@ -153,6 +178,7 @@ def _breakpoints(links: Sequence[float], points: Array, locked: int, ranges: Ran
     px, py = points[:, 0], points[:, 1]
     r = np.hypot(px, py)
     phix = np.arctan2(py, px)
+    rr = r * r  # the terms shared by several breakpoints, made once
     phis: list[Array] = []
     cs: list[Array] = []
 
@@ -164,46 +190,64 @@ def _breakpoints(links: Sequence[float], points: Array, locked: int, ranges: Ran
         return ranges[joint - 1].ends()
 
     if locked == 1:
+        den = _Divisor(2 * l1 * r)
         for reach in {l2 + l3, abs(l2 - l3)}:
-            add(phix, _safe_div(r * r + l1 * l1 - reach * reach, 2 * l1 * r))
+            add(phix, den.divide(rr + l1 * l1 - reach * reach))
+        two_r = 2 * r
         for b in limit_ends(2):
-            w = complex(l1 + l2 * np.cos(b), l2 * np.sin(b))
-            c = _safe_div(r * r + abs(w) ** 2 - l3 * l3, 2 * r * abs(w))
-            add(phix - np.angle(w), c)
+            cb, sb = _cos_sin(b)
+            w = complex(l1 + l2 * cb, l2 * sb)
+            c = _safe_div(rr + abs(w) ** 2 - l3 * l3, two_r * abs(w))
+            add(phix - _angle(w), c)
         for b in limit_ends(3):
-            rho2 = l2 * l2 + l3 * l3 + 2 * l2 * l3 * np.cos(b)
-            add(phix, _safe_div(r * r + l1 * l1 - rho2, 2 * l1 * r))
+            rho2 = l2 * l2 + l3 * l3 + 2 * l2 * l3 * _cos_sin(b)[0]
+            add(phix, den.divide(rr + l1 * l1 - rho2))
     elif locked == 2:
         zero = np.zeros_like(r)
         for s in (r + l3, np.abs(r - l3)):
             add(zero, (s * s - l1 * l1 - l2 * l2) / (2 * l1 * l2))
         for b in limit_ends(1):
-            yx, yy = px - l1 * np.cos(b), py - l1 * np.sin(b)
+            cb, sb = _cos_sin(b)
+            yx, yy = px - l1 * cb, py - l1 * sb
             ry = np.hypot(yx, yy)
             c = _safe_div(ry * ry + l2 * l2 - l3 * l3, 2 * l2 * ry)
             add(np.arctan2(yy, yx) - b, c)
         for b in limit_ends(3):
-            v = complex(l2 + l3 * np.cos(b), l3 * np.sin(b))
+            cb, sb = _cos_sin(b)
+            v = complex(l2 + l3 * cb, l3 * sb)
             if abs(v) > 0:
-                c = (r * r - l1 * l1 - abs(v) ** 2) / (2 * l1 * abs(v))
-                add(np.full_like(r, -np.angle(v)), c)
+                c = (rr - l1 * l1 - abs(v) ** 2) / (2 * l1 * abs(v))
+                add(np.full_like(r, -_angle(v)), c)
     else:
         zero = np.zeros_like(r)
         for t in (r + l1, np.abs(r - l1)):
             add(zero, (t * t - l2 * l2 - l3 * l3) / (2 * l2 * l3))
         for b in limit_ends(1):
-            ry2 = (px - l1 * np.cos(b)) ** 2 + (py - l1 * np.sin(b)) ** 2
+            cb, sb = _cos_sin(b)
+            ry2 = (px - l1 * cb) ** 2 + (py - l1 * sb) ** 2
             add(zero, (ry2 - l2 * l2 - l3 * l3) / (2 * l2 * l3))
         for b in limit_ends(2):
-            w = complex(l1 + l2 * np.cos(b), l2 * np.sin(b))
+            cb, sb = _cos_sin(b)
+            w = complex(l1 + l2 * cb, l2 * sb)
             if abs(w) > 0:
-                c = (r * r - abs(w) ** 2 - l3 * l3) / (2 * l3 * abs(w))
-                add(np.full_like(r, np.angle(w) - b), c)
+                c = (rr - abs(w) ** 2 - l3 * l3) / (2 * l3 * abs(w))
+                add(np.full_like(r, _angle(w) - b), c)
     if not cs:
         return np.empty((len(points), 0))
     # One root computation for every breakpoint family: (N, m) -> (N, 2 m).
     roots = _cos_roots(np.stack(phis, axis=1), np.stack(cs, axis=1))
     return roots.reshape(len(points), -1)
+
+
+class _Divisor:
+    """:func:`_safe_div` by one denominator, its test made once for several numerators."""
+
+    def __init__(self, den: Array) -> None:
+        self.pos = den > 0
+        self.den = np.where(self.pos, den, 1.0)
+
+    def divide(self, num: Array) -> Array:
+        return np.where(self.pos, num / self.den, np.nan)
 
 
 def _quantified(
@@ -232,8 +276,11 @@ def _subintervals(
     ``ok`` (N, M): whether the held angle works throughout the sub-interval.
     """
     span = interval.span
-    u = interval_offset(_breakpoints(links, pts, locked, ranges), interval.lower)
-    u = np.where((u > 0) & (u < span), u, np.nan)
+    # interval_offset of the breakpoints (NaN where there is none), inside (0, span).
+    u = _breakpoints(links, pts, locked, ranges) - interval.lower
+    known = np.isfinite(u)
+    u = np.mod(np.where(known, u, 0.0), TWO_PI)  # np.mod is slow on NaN
+    u = np.where(known & (u > 0) & (u < span), u, np.nan)
     n = len(pts)
     u = np.concatenate([np.zeros((n, 1)), u, np.full((n, 1), span)], axis=1)
     u.sort(axis=1)  # NaN sorts last

@@ -35,7 +35,7 @@ import shapely
 
 from .angles import interval_offset
 from .arrangement import Arc, Curve, ParamCurve, Piece, restrict_curve, split_into_pieces
-from .batches import param_points_and_tangents, pieces_green
+from .batches import arc_polylines, param_points_and_tangents, pieces_green, sample_many
 from .tolerances import (
     AREA_ROUNDING,
     BISECT_STEPS,
@@ -164,8 +164,15 @@ def _distance_to_curves(
         pi, ci = np.nonzero(np.hypot(gap[..., 0], gap[..., 1]) <= within)
         near = np.full((len(points), len(others)), np.inf)
         if len(pi):
-            lines = np.array([shapely.linestrings(p) for p in polys])
-            near[pi, ci] = shapely.distance(shapely.points(points[pi]), lines[ci])
+            owner = np.repeat(np.arange(len(polys)), [len(p) for p in polys])
+            lines = shapely.linestrings(np.concatenate(polys), indices=owner)
+            # One point geometry per point (a point is paired with several curves).
+            paired = np.zeros(len(points), dtype=bool)
+            paired[pi] = True
+            used = np.flatnonzero(paired)
+            geoms = np.empty(len(points), dtype=object)
+            geoms[used] = shapely.points(points[used])
+            near[pi, ci] = shapely.distance(geoms[pi], lines[ci])
         out[:, others] = near
     return out
 
@@ -244,8 +251,18 @@ def classify_pieces(
     scale: float,
 ) -> list[BoundaryPiece]:
     """Keep the pieces whose two sides disagree, oriented with the region on the left."""
+    return _classified(pieces, curves, membership, scale)[0]
+
+
+def _classified(
+    pieces: Sequence[Piece],
+    curves: Sequence[Curve],
+    membership: Membership,
+    scale: float,
+) -> tuple[list[BoundaryPiece], Array]:
+    """:func:`classify_pieces` and the kept pieces' :func:`_oriented_points`."""
     if not pieces:
-        return []
+        return [], np.empty((0, 3, 2))
     t = np.array([p.midpoint_param() for p in pieces])
     in_left, in_right, norm = _side_tests([p.curve for p in pieces], t, curves, membership, scale)
     kept = [
@@ -279,18 +296,21 @@ def _oriented_points(boundary: Sequence[BoundaryPiece]) -> Array:
     return out
 
 
-def _without_duplicates(boundary: list[BoundaryPiece], tol: float) -> list[BoundaryPiece]:
+def _without_duplicates(
+    boundary: list[BoundaryPiece], tol: float
+) -> tuple[list[BoundaryPiece], Array]:
     """Keep one of boundary pieces that trace the same path; drop pairs traced both ways.
 
     Two curves that nearly coincide over a stretch (circles touching at a
     tangency, a trace that retraces an arc) give two pieces there, each
     passing the two-sided test because the offset crosses both. Counted
     twice, they would add their strip twice to Green's area; traced in
-    opposite directions they bound nothing.
+    opposite directions they bound nothing. Returns the kept pieces and their
+    :func:`_oriented_points`.
     """
+    path = _oriented_points(boundary) if boundary else np.empty((0, 3, 2))
     if len(boundary) < 2:
-        return boundary
-    path = _oriented_points(boundary)
+        return boundary, path
     fwd = path.reshape(len(boundary), 6)
     back = path[:, ::-1].reshape(len(boundary), 6)
     same = _close_pairs(fwd, fwd, tol)
@@ -305,7 +325,10 @@ def _without_duplicates(boundary: list[BoundaryPiece], tol: float) -> list[Bound
     for i, j in _covered_pairs(boundary, path, tol):
         if i not in drop and j not in drop:
             drop.add(j)
-    return [bp for k, bp in enumerate(boundary) if k not in drop]
+    if not drop:
+        return boundary, path
+    keep = [k for k in range(len(boundary)) if k not in drop]
+    return [boundary[k] for k in keep], path[keep]
 
 
 def _covered_pairs(
@@ -320,47 +343,106 @@ def _covered_pairs(
     too big). ``j``'s start, middle and end must lie on ``i`` within ``tol``
     and in ``i``'s direction; ``i`` is then kept, ``j`` dropped.
     """
-    lo = path.min(axis=1) - tol
-    hi = path.max(axis=1) + tol
+    n = len(boundary)
+    pmin, pmax = path.min(axis=1), path.max(axis=1)
+    lo = pmin - tol
+    hi = pmax + tol
+    box_lo = np.empty((n, 2))
+    box_hi = np.empty((n, 2))
+    is_arc = np.array([isinstance(bp.piece.curve, Arc) for bp in boundary], dtype=bool)
+    if is_arc.any():
+        # Each half of an arc piece under half a turn lies within its sagitta of
+        # its chord, in the box of the piece's three points; a longer piece
+        # within its diameter of any of them.
+        bulge = np.array(
+            [
+                _arc_bulge(bp.piece.curve.radius, (bp.piece.tb - bp.piece.ta) / 4.0)
+                for bp in boundary
+                if isinstance(bp.piece.curve, Arc)
+            ]
+        )[:, None]
+        box_lo[is_arc] = lo[is_arc] - bulge
+        box_hi[is_arc] = hi[is_arc] + bulge
+    others = np.flatnonzero(~is_arc).tolist()
+    if others:
+        coarse = [SIDE_POLYLINE_ERROR * boundary[k].piece.curve.scale for k in others]
+        for k, poly, err in zip(others, _piece_polylines(boundary, others, coarse), coarse):
+            box_lo[k] = poly.min(axis=0) - err - tol
+            box_hi[k] = poly.max(axis=0) + err + tol
+    # inside[i, j]: piece j's three points (their box) lie in piece i's box (all pairs at once).
+    inside = np.all((pmin[None] >= box_lo[:, None]) & (pmax[None] <= box_hi[:, None]), axis=2)
+    np.fill_diagonal(inside, False)
     out: list[tuple[int, int]] = []
-    for i, bp in enumerate(boundary):
-        curve = bp.piece.curve
-        if isinstance(curve, Arc):
-            # Each half of an arc piece under half a turn lies within its sagitta of
-            # its chord, in the box of the piece's three points; a longer piece
-            # within its diameter of any of them.
-            quarter = (bp.piece.tb - bp.piece.ta) / 4.0
-            bulge = curve.radius * (1.0 - math.cos(quarter) if quarter < math.pi / 4 else 2.0)
-            box_lo, box_hi = lo[i] - bulge, hi[i] + bulge
-        else:
-            coarse = SIDE_POLYLINE_ERROR * curve.scale
-            poly = bp.polyline(coarse)
-            box_lo = poly.min(axis=0) - coarse - tol
-            box_hi = poly.max(axis=0) + coarse + tol
-        inside = np.all((path >= box_lo) & (path <= box_hi), axis=(1, 2))
-        inside[i] = False
-        js = np.flatnonzero(inside)
-        if len(js) == 0:
-            continue
-        pts = path[js].reshape(-1, 2)
-        if isinstance(curve, Arc):
-            rel = pts - np.array(curve.center)
-            near = np.abs(np.hypot(rel[:, 0], rel[:, 1]) - curve.radius) <= tol
-            u = interval_offset(np.arctan2(rel[:, 1], rel[:, 0]), bp.piece.ta)
-            u = np.where(u > math.pi + 0.5 * (bp.piece.tb - bp.piece.ta), u - TWO_PI, u)
-            slack = tol / curve.radius
-            near &= (u >= -slack) & (u <= bp.piece.tb - bp.piece.ta + slack)
-            along = u if bp.orientation > 0 else -u
-        else:
-            line = shapely.LineString(bp.polyline(0.25 * tol))  # in the piece's direction
-            points = shapely.points(pts)
-            near = shapely.distance(points, line) <= tol
-            along = shapely.line_locate_point(line, points)
-        near = near.reshape(len(js), 3).all(axis=1)
-        along = along.reshape(len(js), 3)
+    # The arcs' candidates, all pairs together: each point on the circle within
+    # tol, at an angle within tol of the piece, in the piece's direction.
+    ai, aj = np.nonzero(inside & is_arc[:, None])
+    if len(ai):
+        rows = [boundary[i] for i in ai.tolist()]
+        arcs = [_arc(bp.piece.curve) for bp in rows]
+        cen = np.array([a.center for a in arcs])
+        rad = np.array([a.radius for a in arcs])
+        ta = np.array([bp.piece.ta for bp in rows])
+        width = np.array([bp.piece.tb - bp.piece.ta for bp in rows])
+        rel = path[aj] - cen[:, None, :]
+        near = np.abs(np.hypot(rel[..., 0], rel[..., 1]) - rad[:, None]) <= tol
+        u = interval_offset(np.arctan2(rel[..., 1], rel[..., 0]), ta[:, None])
+        u = np.where(u > (math.pi + 0.5 * width)[:, None], u - TWO_PI, u)
+        slack = (tol / rad)[:, None]
+        near &= (u >= -slack) & (u <= width[:, None] + slack)
+        forward = np.array([bp.orientation > 0 for bp in rows], dtype=bool)[:, None]
+        along = np.where(forward, u, -u)
+        ok = near.all(axis=1) & (along[:, 0] < along[:, 1]) & (along[:, 1] < along[:, 2])
+        out += [(i, j) for i, j in zip(ai[ok].tolist(), aj[ok].tolist())]
+    fine_of = np.flatnonzero(inside.any(axis=1) & ~is_arc).tolist()
+    fine = _piece_polylines(boundary, fine_of, [0.25 * tol] * len(fine_of))
+    for i, poly in zip(fine_of, fine):
+        js = np.flatnonzero(inside[i])
+        line = shapely.LineString(poly)  # in the piece's direction
+        points = shapely.points(path[js].reshape(-1, 2))
+        near = (shapely.distance(points, line) <= tol).reshape(len(js), 3).all(axis=1)
+        along = shapely.line_locate_point(line, points).reshape(len(js), 3)
         forward = (along[:, 0] < along[:, 1]) & (along[:, 1] < along[:, 2])
         out += [(i, int(j)) for j in js[near & forward]]
-    return out
+    return sorted(out)
+
+
+def _arc(curve: Curve) -> Arc:
+    """A curve known to be an arc (for the type checker)."""
+    assert isinstance(curve, Arc)
+    return curve
+
+
+def _arc_bulge(radius: float, quarter: float) -> float:
+    """How far an arc piece of a quarter-span ``quarter`` strays from the box of its 3 points."""
+    return radius * (1.0 - math.cos(quarter) if quarter < math.pi / 4 else 2.0)
+
+
+def _piece_polylines(
+    boundary: Sequence[BoundaryPiece], which: Sequence[int], max_error: Sequence[float]
+) -> list[Array]:
+    """``boundary[k].polyline(max_error[i])`` for ``k = which[i]``, the pieces sampled together.
+
+    Each has the samples and points of its own :meth:`Piece.polyline`
+    (:func:`~ftws.batches.sample_many` refines side by side,
+    :func:`~ftws.batches.arc_polylines` samples arcs together; same floats).
+    """
+    out: dict[int, Array] = {}
+    params = [i for i, k in enumerate(which) if not isinstance(boundary[k].piece.curve, Arc)]
+    for err in sorted({max_error[i] for i in params}):
+        group = [i for i in params if max_error[i] == err]
+        pieces = [boundary[which[i]].piece for i in group]
+        sampled, _ = sample_many(
+            [_param(p.curve) for p in pieces], [p.ta for p in pieces], [p.tb for p in pieces], err
+        )
+        for i, (_, pts) in zip(group, sampled):
+            out[i] = pts if boundary[which[i]].orientation > 0 else pts[::-1]
+    arcs = [i for i, k in enumerate(which) if isinstance(boundary[k].piece.curve, Arc)]
+    for err in sorted({max_error[i] for i in arcs}):
+        group = [i for i in arcs if max_error[i] == err]
+        lines = arc_polylines([boundary[which[i]].piece for i in group], err)
+        for i, pts in zip(group, lines):
+            out[i] = pts if boundary[which[i]].orientation > 0 else pts[::-1]
+    return [out[i] for i in range(len(which))]
 
 
 def _close_pairs(a: Array, b: Array, tol: float) -> list[tuple[int, int]]:
@@ -427,15 +509,24 @@ def split_where_tests_change(
     return out
 
 
-def _snap_ends(lines: list[Array], tol: float) -> None:
-    """Make piece ends that meet share exactly one coordinate (in place)."""
-    ends = np.array([ln[0] for ln in lines] + [ln[-1] for ln in lines])
-    parent = np.arange(len(ends))
+def _snapped_points(lines: Sequence[Array], tol: float) -> tuple[Array, npt.NDArray[np.intp]]:
+    """The lines' points in one array, ends that meet made exactly one coordinate.
+
+    Returns the points and the line of each. Ends within ``tol`` are joined
+    (union-find, the smallest index the root) and each takes its root's
+    coordinates.
+    """
+    sizes = np.array([len(ln) for ln in lines], dtype=np.intp)
+    points = np.concatenate(lines)
+    last = np.cumsum(sizes) - 1
+    first = last - sizes + 1
+    ends = np.concatenate([points[first], points[last]])
+    parent = list(range(len(ends)))
 
     def find(a: int) -> int:
         while parent[a] != a:
             parent[a] = parent[parent[a]]
-            a = int(parent[a])
+            a = parent[a]
         return a
 
     if len(ends) <= 2 * DENSE_PAIRS:
@@ -449,11 +540,11 @@ def _snap_ends(lines: list[Array], tol: float) -> None:
         ra, rb = find(a), find(b)
         if ra != rb:
             parent[max(ra, rb)] = min(ra, rb)
-    roots = np.array([find(a) for a in range(len(ends))])
+    roots = np.array([find(a) for a in range(len(ends))], dtype=np.intp)
     n = len(lines)
-    for k, ln in enumerate(lines):
-        ln[0] = ends[roots[k]]
-        ln[-1] = ends[roots[k + n]]
+    points[first] = ends[roots[:n]]
+    points[last] = ends[roots[n:]]  # after the first: a one-point line takes its end's root
+    return points, np.repeat(np.arange(n), sizes)
 
 
 def polygons_from_boundary(
@@ -465,10 +556,10 @@ def polygons_from_boundary(
     """
     if not boundary:
         return shapely.Polygon(), 0.0
-    lines = [bp.polyline(max_error).copy() for bp in boundary]
-    length = sum(_polyline_length(ln) for ln in lines)
-    _snap_ends(lines, SNAP_TOL * scale)
-    noded = shapely.unary_union([shapely.LineString(ln) for ln in lines])
+    lines = _piece_polylines(boundary, range(len(boundary)), [max_error] * len(boundary))
+    length = _total_length(lines)
+    points, owner = _snapped_points(lines, SNAP_TOL * scale)
+    noded = shapely.unary_union(shapely.linestrings(points, indices=owner))
     faces = shapely.get_parts(shapely.polygonize(shapely.get_parts(noded)))
     faces = faces[shapely.area(faces) > 0]
     if len(faces) == 0:
@@ -560,8 +651,10 @@ def build_region(
     (0.0, 0, True)
     """
     pieces = split_into_pieces(curves, scale, groups)
-    boundary = classify_pieces(pieces, curves, membership, scale)
-    area = _green_area(boundary, scale)
+    boundary, path = _classified(pieces, curves, membership, scale)
+    gaps, closing = _loop_closures(boundary, path)
+    area = _green_area(boundary, scale, closing)
+    closed = bool(np.all(gaps <= CLOSED_TOL * scale))  # as boundary_is_closed
     error = max_error
     exact = True
     checked = False
@@ -569,7 +662,6 @@ def build_region(
     for step in range(REFINE_STEPS):
         geometry, perimeter = polygons_from_boundary(boundary, membership, scale, error)
         agrees = abs(geometry.area - area) <= perimeter * error + AREA_ROUNDING * scale * scale
-        closed = boundary_is_closed(boundary, CLOSED_TOL * scale)
         if agrees and closed:
             fallback = False
             break
@@ -580,8 +672,10 @@ def build_region(
             finer = split_where_tests_change(pieces, curves, membership, scale)
             if len(finer) != len(pieces):
                 pieces = finer
-                boundary = classify_pieces(pieces, curves, membership, scale)
-                area = _green_area(boundary, scale)
+                boundary, path = _classified(pieces, curves, membership, scale)
+                gaps, closing = _loop_closures(boundary, path)
+                area = _green_area(boundary, scale, closing)
+                closed = bool(np.all(gaps <= CLOSED_TOL * scale))
                 continue
         error /= 10.0
         if not closed:
@@ -631,7 +725,9 @@ def boundary_is_closed(boundary: Sequence[BoundaryPiece], tol: float) -> bool:
     return bool(np.all(gaps <= tol))
 
 
-def _loop_closures(boundary: Sequence[BoundaryPiece]) -> tuple[Array, Array]:
+def _loop_closures(
+    boundary: Sequence[BoundaryPiece], path: Array | None = None
+) -> tuple[Array, Array]:
     """Close the loops: each piece's end joined to a different piece's start.
 
     Ends meet starts only to within the splitter's rounding (and, where curves
@@ -640,9 +736,13 @@ def _loop_closures(boundary: Sequence[BoundaryPiece]) -> tuple[Array, Array]:
     gaps' lengths, shape (N,), and Green's term of the straight segment that
     closes each gap, ``1/2 (e x s)``, shape (N,): with them the pieces form
     closed loops whose area does not depend on where the origin is (an open
-    gap g at distance |x| from it would add about ``|x| g / 2``).
+    gap g at distance |x| from it would add about ``|x| g / 2``). ``path`` is
+    the pieces' :func:`_oriented_points` where known already.
     """
-    path = _oriented_points(boundary)
+    if not boundary:
+        return np.empty(0), np.empty(0)
+    if path is None:
+        path = _oriented_points(boundary)
     starts, stops = path[:, 0], path[:, 2]
     n = len(boundary)
     if n <= DENSE_PAIRS:
@@ -671,14 +771,25 @@ def _loop_closures(boundary: Sequence[BoundaryPiece]) -> tuple[Array, Array]:
     return gaps, closing
 
 
-def _green_area(boundary: Sequence[BoundaryPiece], scale: float) -> float:
+def _green_area(boundary: Sequence[BoundaryPiece], scale: float, closing: Array) -> float:
+    """Green's area of the pieces closed into loops (``closing``: :func:`_loop_closures`)."""
     greens = pieces_green([bp.piece for bp in boundary])
     area = float(sum(bp.orientation * g for bp, g in zip(boundary, greens)))
     if boundary:
-        area += float(_loop_closures(boundary)[1].sum())
+        area += float(closing.sum())
     return max(area, 0.0) if area > -AREA_ROUNDING * scale * scale else area
 
 
-def _polyline_length(points: Array) -> float:
-    d = np.diff(points, axis=0)
-    return float(np.hypot(d[:, 0], d[:, 1]).sum())
+def _total_length(lines: Sequence[Array]) -> float:
+    """Total length of polylines: each one's sum of segment lengths, added up in order.
+
+    One ``hypot`` for the segments of all of them; each line's sum is taken
+    over its own segments alone, as it would be from its own array.
+    """
+    if not lines:
+        return 0.0
+    d = np.diff(np.concatenate(lines), axis=0)
+    seg = np.hypot(d[:, 0], d[:, 1])
+    ends = np.cumsum([len(ln) for ln in lines])
+    # Piece k's segments are seg[ends[k-1] : ends[k] - 1] (the one between pieces is left out).
+    return sum(float(seg[a : b - 1].sum()) for a, b in zip([0, *ends[:-1].tolist()], ends.tolist()))

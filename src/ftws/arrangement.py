@@ -51,6 +51,7 @@ from .meetings import (
 from .searches import section_search
 from .tolerances import (
     COPY_BISECT_STEPS,
+    COPY_RING_ROUNDING,
     COPY_SAMPLES,
     COPY_TOL,
     FEW_CUTS,
@@ -104,7 +105,7 @@ def without_arc_copies(curves: list[Curve], scale: float) -> list[Curve]:
     rad2 = rad**2
     # |d**2 - r**2| <= (2 r + near) near on a circle; the matrix product's rounding
     # (1e-16 of the squares) is far below the margin added to that.
-    ring = (2 * rad + near) * near + 4 * near * (rad + near) + 1e-12 * scale * scale
+    ring = (2 * rad + near) * near + 4 * near * (rad + near) + COPY_RING_ROUNDING * scale * scale
 
     def on_an_arc(pts: Array) -> npt.NDArray[np.bool_]:
         # Near a circle first, by squared distances from one matrix product (a

@@ -35,6 +35,7 @@ __all__ = [
     "TANGENT_TOL",
     "MEETING_TOL",
     "COPY_TOL",
+    "COPY_RING_ROUNDING",
     "EPS_MAX",
     "EPS_MIN",
     "SNAP_TOL",
@@ -153,6 +154,8 @@ TANGENT_TOL = 1e-9
 MEETING_TOL = 1e-9
 #: A non-circular candidate within this of an arc retraces it (the copy is cut out).
 COPY_TOL = 1e-11
+#: Margin (times scale**2) on squared distances from one matrix product: above its rounding.
+COPY_RING_ROUNDING = 1e-12
 #: Largest offset of the two side points that classify a boundary piece.
 EPS_MAX = 1e-6
 #: Smallest such offset (and, divided by EPS_FRACTION, the distance at which two curves are one).

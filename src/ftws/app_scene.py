@@ -160,6 +160,12 @@ class SceneWriter:
         sent = self._sent.get(key)
         return sent is not None and sent[0] is data and sent[1] == z and key in self.nodes
 
+    def _place(self, key: str, node: Any, z: float) -> None:
+        """Move node ``key`` to height ``z`` unless it is there (a drag rarely changes it)."""
+        sent = self._sent.get(key)
+        if sent is None or sent[1] != z:
+            node.position = (0.0, 0.0, z)
+
     def _drop(self, key: str) -> None:
         self._sent.pop(key, None)
         self._fill_colors.pop(key, None)
@@ -193,7 +199,7 @@ class SceneWriter:
             else:  # inside atomic(): the browser applies both arrays at once
                 node.vertices = layer.vertices
                 node.faces = layer.faces
-                node.position = (0.0, 0.0, z)
+                self._place(key, node, z)
             self._sent[key] = (layer.vertices, z)
             self.nodes_written += 1
         self._draw_lines(
@@ -220,7 +226,7 @@ class SceneWriter:
             if node is not None and self._fill_colors.get(key) == color:
                 node.vertices = vertices  # inside atomic(): applied with the faces
                 node.faces = faces
-                node.position = (0.0, 0.0, z)
+                self._place(key, node, z)
             else:
                 self.nodes[key] = self.scene.add_mesh_simple(
                     key,
@@ -288,7 +294,7 @@ class SceneWriter:
             )
         else:  # same row count: only the points change (colors updates render wrong)
             node.points = points
-            node.position = (0.0, 0.0, z)
+            self._place(key, node, z)
         self._sent[key] = (segments, z)
         self.nodes_written += 1
 

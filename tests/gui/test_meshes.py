@@ -99,6 +99,24 @@ def test_segments_follow_the_polylines() -> None:
     assert gs.segments_from_polylines([]).shape == (0, 2, 3)
 
 
+def test_segments_join_points_of_one_polyline_only() -> None:
+    # Several polylines (single points and empty ones among them) in one call: each
+    # segment joins consecutive points of its own polyline, never one polyline's end
+    # to the next one's start, in order, with the points' float32 values.
+    rng = np.random.default_rng(7)
+    for _ in range(200):
+        lines = [
+            rng.normal(size=(int(rng.integers(0, 5)), 2)) for _ in range(int(rng.integers(0, 6)))
+        ]
+        z = float(rng.normal())
+        expected = [
+            [[*line[k], z], [*line[k + 1], z]] for line in lines for k in range(len(line) - 1)
+        ]
+        seg = gs.segments_from_polylines(lines, z=z)
+        assert seg.dtype == np.float32 and seg.shape == (len(expected), 2, 3)
+        np.testing.assert_array_equal(seg, np.asarray(expected, dtype=np.float32).reshape(-1, 2, 3))
+
+
 def test_line_nodes_keep_their_row_count_padded_with_the_last_segment() -> None:
     assert gs.segment_capacity(100) == 125
     assert gs.segment_capacity(125, 125) == gs.segment_capacity(32, 125) == 125

@@ -150,16 +150,20 @@ def segments_from_polylines(polylines: Sequence[npt.ArrayLike], z: float = 0.0) 
     >>> segments_from_polylines([[[0, 0], [1, 0], [1, 1]], [[5, 5]]]).shape
     (2, 2, 3)
     """
-    parts = []
-    for line in polylines:
-        pts = np.asarray(line, dtype=float).reshape(-1, 2)
-        if len(pts) < 2:
-            continue
-        parts.append(np.stack([pts[:-1], pts[1:]], axis=1))
-    if not parts:
+    arrays = [np.asarray(line, dtype=float).reshape(-1, 2) for line in polylines]
+    arrays = [pts for pts in arrays if len(pts) >= 2]
+    if not arrays:
         return np.zeros((0, 2, 3), np.float32)
-    seg = np.concatenate(parts)
-    return np.concatenate([seg, np.full((*seg.shape[:2], 1), z)], axis=2).astype(np.float32)
+    # All points in one array; a segment joins each point to the next one of
+    # its own polyline (not a polyline's last point to the next one's first).
+    pts = np.concatenate(arrays) if len(arrays) > 1 else arrays[0]
+    starts = np.ones(len(pts) - 1, dtype=bool)
+    starts[np.cumsum([len(a) for a in arrays[:-1]], dtype=np.intp) - 1] = False
+    seg = np.empty((int(starts.sum()), 2, 3), np.float32)
+    seg[:, 0, :2] = pts[:-1][starts]
+    seg[:, 1, :2] = pts[1:][starts]
+    seg[:, :, 2] = z
+    return seg
 
 
 def segment_capacity(n: int, capacity: int = 0) -> int:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import pickle
 import time
 
 import numpy as np
@@ -40,6 +41,21 @@ def test_the_process_gives_what_the_check_gives_here(checker) -> None:
     for name in ("points_in", "points_out", "lines_in", "lines_out", "breaks"):
         np.testing.assert_array_equal(getattr(view.drawing, name), getattr(here.drawing, name))
     assert checker.running
+
+
+def test_a_workspace_with_physical_limits_is_checked_too(checker) -> None:
+    # Its non-circular curves do not pickle: the process computes it again from the
+    # robot and the resolution, and gives what the check gives here.
+    ws = ftws.compute((1.0, 2.0, 1.0), [(-11, 11), (-100, 100), (-150, 150)], [(-170.0, 170.0)] * 3)
+    with pytest.raises((AttributeError, TypeError)):
+        pickle.dumps(ws)
+    for draft in (_path(), TaskDraft("points", np.array([[0.0, 2.1], [3.5, 0.0]]))):
+        request = TaskCheckRequest(ws, draft)
+        checker.submit(request)
+        assert checker.wait_idle(60.0) and not checker.errors
+        view, here = checker.views[-1], check_draft(request)
+        assert view.request is request and view.summary == here.summary
+        assert view.readout == here.readout
 
 
 def test_the_newest_request_wins(checker) -> None:

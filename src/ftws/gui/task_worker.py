@@ -12,17 +12,25 @@ the newest is checked next.
 
 The request's workspace crosses the pipe (a pickled
 :class:`ftws.Workspace` holds its regions: about 26 kB and 0.5 ms for Fig. 1);
-a draft crosses only when it changed. A report (:class:`ftws.TaskReport`)
+a workspace that does not pickle (with physical limits, the engine's
+non-circular curves hold local functions) crosses as its robot and
+resolution instead, and the process computes it again (:class:`_Recompute`;
+its own region cache makes a repeated design cheap). A draft crosses only
+when it changed. A report (:class:`ftws.TaskReport`)
 does not cross, so views from the process carry its plain-data summary.
 """
 
 from __future__ import annotations
 
 import multiprocessing
+import pickle
 import threading
 from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Any
 
+from ..robot import Robot
+from ..workspace import Workspace, compute_robot
 from .task import TaskCheckRequest, TaskDraft, TaskView, check_draft, draft_view
 from .worker import LatestWorker, WorkerStats
 
@@ -30,6 +38,18 @@ __all__ = ["TaskChecker"]
 
 #: Seconds a closing checker process gets to exit before it is killed.
 _EXIT_WAIT_S = 1.0
+
+
+@dataclass(frozen=True)
+class _Recompute:
+    """What crosses the pipe for a workspace that does not pickle: its inputs."""
+
+    robot: Robot
+    max_error: float
+
+    def workspace(self) -> Workspace:
+        """The same workspace, computed again (in the checker process)."""
+        return compute_robot(self.robot, resolution=self.max_error)
 
 
 def _check_child(conn: Any) -> None:
@@ -46,6 +66,8 @@ def _check_child(conn: Any) -> None:
         if new_draft is not None:
             draft = new_draft
         try:
+            if isinstance(workspace, _Recompute):
+                workspace = workspace.workspace()
             if draft is None:
                 raise ValueError("the task check process has no task yet")
             view = check_draft(TaskCheckRequest(workspace, draft))
@@ -135,7 +157,13 @@ class TaskChecker:
                 raise ValueError("the task checker is closed")
             conn = self._connection()
             try:
-                conn.send((request.workspace, None if draft is self._sent else draft))
+                ws = request.workspace
+                new = None if draft is self._sent else draft
+                try:
+                    conn.send((ws, new))
+                except (pickle.PicklingError, AttributeError, TypeError):
+                    # Pickling failed before anything was written: send the inputs.
+                    conn.send((_Recompute(ws.robot, ws.max_error), new))
                 self._sent = draft
                 reply = conn.recv()
             except (EOFError, OSError):

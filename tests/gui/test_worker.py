@@ -139,8 +139,14 @@ def test_stats_percentiles_and_sample_cap() -> None:
         assert stats.computations == 5 and len(stats.latency_s) == 3
         assert stats.median_latency() <= stats.p95_latency()
         assert "events=5 computations=5 dropped=0" in stats.summary()
+        # The status line's summary covers the same (newest) samples.
+        median, p95, count = worker.latency_summary()
+        assert count == 3 and (median, p95) == tuple(np.percentile(stats.latency_s, [50, 95]))
         worker.reset_stats()
-        assert worker.stats.events == 0
+        assert worker.stats.events == 0 and worker.latency_summary()[2] == 0
+        worker.submit(7)
+        assert worker.wait_idle(5.0)
+        assert worker.latency_summary()[::2] == (worker.stats.latency_s[0], 1)
     finally:
         worker.close()
     assert np.isnan(gs.percentile([], 50))

@@ -164,6 +164,10 @@ class LatestWorker(Generic[Req, Res]):
         self._running = False
         self._closed = False
         self._stats = WorkerStats()
+        # The newest latencies (those of _stats.latency_s) in a ring, for a
+        # per-frame latency_summary without turning a long list into an array.
+        self._ring = np.empty(max_samples, dtype=float)
+        self._ring_count = 0  # latencies written since the last reset
         # The computation in progress (numbered from 1; 0 when idle) and when it
         # started, for the busy watchdog; _busy_job is the one showing "busy".
         self._job = 0
@@ -229,7 +233,7 @@ class LatestWorker(Generic[Req, Res]):
         Cheaper than ``stats`` (no copy of the timings), for a status line per update.
         """
         with self._cond:
-            samples = np.asarray(self._stats.latency_s, dtype=float)
+            samples = self._ring[: min(self._ring_count, len(self._ring))].copy()
         if len(samples) == 0:
             return float("nan"), float("nan"), 0
         median, p95 = np.percentile(samples, [50, 95])
@@ -239,6 +243,7 @@ class LatestWorker(Generic[Req, Res]):
         """Forget counts and timings (for a benchmark's warm-up)."""
         with self._cond:
             self._stats = WorkerStats()
+            self._ring_count = 0
 
     def close(self, timeout: float = 5.0) -> None:
         """Stop the thread after the computation in progress, if any."""
@@ -305,6 +310,9 @@ class LatestWorker(Generic[Req, Res]):
             else:
                 s.latency_s.append(t2 - first)
                 s.newest_latency_s.append(t2 - last)
+                if len(self._ring):
+                    self._ring[self._ring_count % len(self._ring)] = t2 - first
+                    self._ring_count += 1
             for samples in (s.compute_s, s.publish_s, s.latency_s, s.newest_latency_s):
                 if len(samples) > self._max_samples:
                     del samples[: len(samples) - self._max_samples]

@@ -262,6 +262,22 @@ def _changed_fraction(a: np.ndarray, b: np.ndarray) -> float:
     return float((np.abs(a - b).max(axis=-1) > 24).mean())
 
 
+def _moved_fraction(a: np.ndarray, b: np.ndarray) -> float:
+    """Share of pixels of ``b`` that differ from every pixel of ``a`` within one pixel.
+
+    A camera fit that lands a fraction of a pixel away shifts every edge and
+    grid line by one pixel (``_changed_fraction`` then sees 5-10 %); a missing,
+    extra or misplaced layer changes whole areas, which this still counts.
+    """
+    h, w = b.shape[:2]
+    pad = np.pad(a, ((1, 1), (1, 1), (0, 0)), mode="edge")
+    near = np.zeros((h, w), dtype=bool)
+    for dy in (0, 1, 2):
+        for dx in (0, 1, 2):
+            near |= np.abs(pad[dy : dy + h, dx : dx + w] - b).max(axis=-1) <= 24
+    return float((~near).mean())
+
+
 # -- tests ------------------------------------------------------------------------------------
 
 
@@ -354,11 +370,13 @@ def test_layers_updated_in_place_draw_like_new_ones(page) -> None:
         _press(tab, "Fig. 2(b)")  # back to l2 = 2, A3 = +-90 deg
         _wait_for_text(tab, "split into 2 pieces")
         _reset(tab)
-        # Identical scenes render identically; 0.1 % leaves room for antialiasing noise.
-        # On a loaded machine the last layers (and the grid, which follows the reach)
-        # can arrive after two equal screenshots: wait for the picture to settle on
-        # the reference, which it never does if an in-place update draws otherwise.
-        _wait_for_picture(tab, lambda img: _changed_fraction(reference, img) < 0.001)
+        # Identical scenes render identically, up to the camera: the fit after the
+        # reach changed (l2 = 2.6) and changed back can land a fraction of a pixel
+        # away, so each pixel is compared with the reference's within one pixel;
+        # 0.1 % leaves room for antialiasing noise. On a loaded machine the last
+        # layers can arrive after two equal screenshots: wait for the picture to
+        # settle on the reference, which it never does if an update draws otherwise.
+        _wait_for_picture(tab, lambda img: _moved_fraction(reference, img) < 0.001)
     finally:
         tab.close()
 

@@ -29,7 +29,7 @@ from typing import Any
 
 import numpy as np
 
-from .gui import style, texts
+from .gui import style, task_texts, texts
 from .gui.constants import MAX_GENERATIONS, MAX_SEED
 from .gui.design import Design, clamp_design
 from .gui.frame import Frame
@@ -130,8 +130,8 @@ class TaskPanel:
             self.gui_undo.on_click(lambda event: self.undo())
             self.gui_clear = gui.add_button("Clear", hint="Remove every point of the task")
             self.gui_clear.on_click(lambda event: self.clear())
-            self.gui_readout = gui.add_markdown(texts.task_prompt(self.history.current.kind))
-            self.gui_checking = gui.add_markdown(texts.TASK_CHECKING, visible=False)
+            self.gui_readout = gui.add_markdown(task_texts.task_prompt(self.history.current.kind))
+            self.gui_checking = gui.add_markdown(task_texts.TASK_CHECKING, visible=False)
             self.gui_note = gui.add_markdown("", visible=False)
             self.gui_load = gui.add_upload_button(
                 "Load task (CSV/GeoJSON)", mime_type=",".join(FILE_TYPES)
@@ -192,7 +192,7 @@ class TaskPanel:
         """Task mode on (clicks add task points) or off (clicks inspect points)."""
         with self.session.locked():
             self.gui_mode.value = on
-            self.session.set_click_handler(self.add_point if on else None, texts.TASK_MODE)
+            self.session.set_click_handler(self.add_point if on else None, task_texts.TASK_MODE)
 
     def add_point(self, point: tuple[float, float]) -> None:
         """Append ``point`` to the task (a click in task mode)."""
@@ -200,7 +200,7 @@ class TaskPanel:
             try:
                 draft = self.history.current.with_point(point)
             except ValueError as exc:
-                self._set_note(texts.task_failed("Add point", exc))
+                self._set_note(task_texts.task_failed("Add point", exc))
                 return
             self._edit(draft)
 
@@ -237,11 +237,11 @@ class TaskPanel:
             task = task_from_upload(name, content, kind)
         except ValueError as exc:
             with self.session.locked():
-                self._set_note(texts.task_load_failed(name, exc))
+                self._set_note(task_texts.task_load_failed(name, exc))
             return False
         with self.session.locked():
             self._edit(TaskDraft.from_task(task))
-            self._set_note(texts.task_loaded(name, task.kind, len(task.vertices)))
+            self._set_note(task_texts.task_loaded(name, task.kind, len(task.vertices)))
         return True
 
     def _on_load(self, event: Any) -> None:
@@ -256,7 +256,7 @@ class TaskPanel:
             name, data = task_file(draft.task(), fmt)
         except ValueError as exc:
             with self.session.locked():
-                self._set_note(texts.task_failed("Save", exc))
+                self._set_note(task_texts.task_failed("Save", exc))
             return None
         if client is not None:
             client.send_file_download(name, data, save_immediately=True)
@@ -317,9 +317,9 @@ class TaskPanel:
                 try:
                     kwargs = task_design_kwargs(design, self.draft.task(), options)
                 except ValueError as exc:
-                    self._design_message(texts.task_failed("Design for task", exc), False)
+                    self._design_message(task_texts.task_failed("Design for task", exc), False)
                     return None
-                self._design_message(texts.TASK_DESIGN_STARTING, True)
+                self._design_message(task_texts.TASK_DESIGN_STARTING, True)
                 self.gui_design_progress.value = 0.0
                 self._design_objective = options.objective
                 self._design_t0 = time.perf_counter()
@@ -337,24 +337,24 @@ class TaskPanel:
         with self.session.locked():
             elapsed = time.perf_counter() - self._design_t0
             self.gui_design_progress.value = round(100.0 * min(max(fraction, 0.0), 1.0), 1)
-            self.gui_design_job.content = texts.task_design_progress(
+            self.gui_design_job.content = task_texts.task_design_progress(
                 fraction, best, self._design_objective, elapsed
             )
 
     def _design_error(self, message: str) -> None:
         with self.session.locked():
-            self._design_message(texts.task_failed("Design for task", message), False)
+            self._design_message(task_texts.task_failed("Design for task", message), False)
 
     def _design_done(self, result: Any) -> None:
         assert isinstance(result, TaskDesignResult)  # the job ran design_for_task
         self.last_result = result
         with self.session.locked():
             if result.stopped or not result.success:
-                self._design_message(texts.task_design_ended(result, result.message), False)
+                self._design_message(task_texts.task_design_ended(result, result.message), False)
                 return
             design, note = clamp_design(design_from_result(self.session.design, result))
-            self._design_message(texts.task_design_ended(result, result.message, note), False)
-            self.session.submit(design, texts.task_design_applied(result))
+            self._design_message(task_texts.task_design_ended(result, result.message, note), False)
+            self.session.submit(design, task_texts.task_design_applied(result))
 
     def cancel_design(self) -> None:
         """Stop the search; it reports its best design so far and leaves the sliders."""
@@ -373,7 +373,7 @@ class TaskPanel:
     def _on_error(self, request: TaskCheckRequest, message: str) -> None:
         with self.session.locked():
             if not self._closed:
-                self.gui_readout.content = texts.task_failed("Check", message)
+                self.gui_readout.content = task_texts.task_failed("Check", message)
 
     def _publish(self, view: TaskView) -> None:
         with self.session.locked():

@@ -25,6 +25,7 @@ write handles. One job per module:
 - :mod:`~ftws.gui.inspection`: the point inspector's computation and rules;
 - :mod:`~ftws.gui.cube`: the joint-space cube's geometry (radians);
 - :mod:`~ftws.gui.task`: the Task folder's draft, undo, files, check and drawing;
+- :mod:`~ftws.gui.task_texts`: the Task folder's texts;
 - :mod:`~ftws.gui.task_worker`: the task's check in a process of its own;
 - :mod:`~ftws.gui.session`: the interface through which panels use their session.
 
@@ -239,6 +240,23 @@ from .task import (
     task_file,
     task_from_upload,
 )
+from .task_texts import (
+    TASK_CHECKING,
+    TASK_DESIGN_STARTING,
+    TASK_MODE,
+    TASK_NOT_OK,
+    TASK_OK,
+    task_design_applied,
+    task_design_ended,
+    task_design_progress,
+    task_failed,
+    task_invalid,
+    task_load_failed,
+    task_loaded,
+    task_missing,
+    task_prompt,
+    task_readout,
+)
 from .task_worker import TaskChecker
 from .texts import (
     ATLAS_PROMPT,
@@ -256,11 +274,6 @@ from .texts import (
     READOUT_PENDING,
     STARTING,
     STUDIES_PROMPT,
-    TASK_CHECKING,
-    TASK_DESIGN_STARTING,
-    TASK_MODE,
-    TASK_NOT_OK,
-    TASK_OK,
     TOLERANCE_OFF,
     atlas_cell,
     atlas_cell_loaded,
@@ -293,16 +306,6 @@ from .texts import (
     survival_markdown,
     sweep_ended,
     sweep_started,
-    task_design_applied,
-    task_design_ended,
-    task_design_progress,
-    task_failed,
-    task_invalid,
-    task_load_failed,
-    task_loaded,
-    task_missing,
-    task_prompt,
-    task_readout,
     tolerance_legend,
     tolerance_readout,
     verdict_heading,

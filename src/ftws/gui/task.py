@@ -46,7 +46,7 @@ from ..taskfiles import (
 )
 from ..tasks import Task, TaskReport, check_task
 from ..workspace import Workspace
-from . import texts
+from . import task_texts
 from .design import Design
 from .jobs import OptimiseOptions, optimise_kwargs
 from .meshes import mesh_from_geometry, segments_from_polylines
@@ -196,14 +196,14 @@ class TaskDraft:
         """
         task, error = self._built
         if task is None:
-            raise ValueError(error or texts.task_missing(self.kind, self.missing))
+            raise ValueError(error or task_texts.task_missing(self.kind, self.missing))
         return task
 
     @property
     def error(self) -> str:
         """Why the draft is not a valid task yet ("" when it is)."""
         task, error = self._built
-        return "" if task is not None else error or texts.task_missing(self.kind, self.missing)
+        return "" if task is not None else error or task_texts.task_missing(self.kind, self.missing)
 
 
 class TaskHistory:
@@ -476,7 +476,7 @@ class TaskView:
         Why the draft is not a valid task ("" when it is).
     drawing : TaskDrawing
     readout : str
-        Markdown from :func:`ftws.gui.texts.task_readout` (or the prompt or error).
+        Markdown from :func:`ftws.gui.task_texts.task_readout` (or the prompt or error).
     check_s : float
         Seconds the check took.
     report : TaskReport or None
@@ -508,13 +508,13 @@ def draft_view(request: TaskCheckRequest) -> TaskView:
     draft = request.draft
     error = draft.error if len(draft) else ""
     if not len(draft):
-        readout = texts.task_prompt(draft.kind)
+        readout = task_texts.task_prompt(draft.kind)
     elif draft.missing:
-        readout = texts.task_missing(draft.kind, draft.missing)
+        readout = task_texts.task_missing(draft.kind, draft.missing)
     elif error:
-        readout = texts.task_invalid(error)
+        readout = task_texts.task_invalid(error)
     else:
-        readout = texts.TASK_CHECKING
+        readout = task_texts.TASK_CHECKING
     return TaskView(request, None, error, TaskDrawing.of_draft(draft), readout)
 
 
@@ -541,7 +541,7 @@ def check_draft(request: TaskCheckRequest) -> TaskView:
     report = check_task(ws, draft.task(), max_explained=READOUT_REASONS)
     drawing = TaskDrawing.of_report(report)
     check_s = time.perf_counter() - t0
-    readout = texts.task_readout(report)
+    readout = task_texts.task_readout(report)
     return TaskView(request, report.summary(), "", drawing, readout, check_s, report)
 
 

@@ -9,6 +9,7 @@ import shapely
 from hypothesis import strategies as st
 
 import ftws
+from ftws.angles import in_interval, wrap_angle
 from ftws.arrangement import Arc, restrict_curve
 from ftws.reference import reference_contains
 from ftws.regions import (
@@ -18,7 +19,7 @@ from ftws.regions import (
     build_region,
     polygons_from_boundary,
 )
-from ftws.robot import Robot
+from ftws.robot import JointLimits, Robot
 from ftws.tolerances import AREA_ROUNDING, GREEN_CHORD_ERROR
 
 PAPER = dict(links=(1.0, 2.0, 1.0), artificial=[(-11, 11), (-100, 100), (-150, 150)])
@@ -240,3 +241,35 @@ def random_robots(draw: st.DrawFn, physical: bool) -> Robot:
             phys.append(None)
     failures = draw(st.sets(st.sampled_from([1, 2, 3])))
     return Robot.from_degrees((l1, l2, l3), art, phys if physical else None, sorted(failures))
+
+
+# -- circular intervals for the joint-space tests (what-if, the GUI's cube) ---------------
+
+TWO_PI = 2 * math.pi
+ANGLE = st.floats(-math.pi, math.pi, allow_nan=False)
+LENGTH = st.floats(0.25, 2.0, allow_nan=False)
+
+
+@st.composite
+def intervals(draw: st.DrawFn) -> JointLimits:
+    """Circular intervals: any, crossing +-pi, tiny, and the full circle."""
+    kind = draw(st.sampled_from(["any", "any", "cross", "tiny", "full"]))
+    if kind == "full":
+        lo = draw(ANGLE)
+        return JointLimits(lo, lo + TWO_PI)
+    center = math.pi if kind == "cross" else draw(ANGLE)
+    width = draw(st.floats(0.01, 0.1) if kind == "tiny" else st.floats(0.1, 6.0))
+    return JointLimits(center - width / 2, center + width / 2)
+
+
+def inside_with_slack(q: np.ndarray, lim: JointLimits, slack: float) -> np.ndarray:
+    return in_interval(q, lim.lower - slack, lim.span + 2 * slack)
+
+
+def distance_to_walls(q: np.ndarray, lim: JointLimits) -> np.ndarray:
+    """Circular distance of angles to the ends of an interval (inf for a full circle)."""
+    if lim.is_full:
+        return np.full(np.shape(q), np.inf)
+    return np.minimum(
+        np.abs(wrap_angle(q - lim.lower)), np.abs(wrap_angle(q - (lim.lower + lim.span)))
+    )

@@ -21,37 +21,14 @@ from ftws.robot import JointLimits, Robot
 from ftws.selfmotion import SelfMotionManifold, preimage
 from ftws.whatif import WhatIf, clamp_pose, ik_follow, interpolate, what_if
 
-from ._helpers import PAPER
-
-TWO_PI = 2 * math.pi
-ANGLE = st.floats(-math.pi, math.pi, allow_nan=False)
-LENGTH = st.floats(0.25, 2.0, allow_nan=False)
-
-
-@st.composite
-def intervals(draw: st.DrawFn) -> JointLimits:
-    """Circular intervals: any, crossing +-pi, tiny, and the full circle."""
-    kind = draw(st.sampled_from(["any", "any", "cross", "tiny", "full"]))
-    if kind == "full":
-        lo = draw(ANGLE)
-        return JointLimits(lo, lo + TWO_PI)
-    center = math.pi if kind == "cross" else draw(ANGLE)
-    width = draw(st.floats(0.01, 0.1) if kind == "tiny" else st.floats(0.1, 6.0))
-    return JointLimits(center - width / 2, center + width / 2)
-
-
-def inside_with_slack(q: np.ndarray, lim: JointLimits, slack: float) -> np.ndarray:
-    return in_interval(q, lim.lower - slack, lim.span + 2 * slack)
-
-
-def distance_to_walls(q: np.ndarray, lim: JointLimits) -> np.ndarray:
-    """Circular distance of angles to the ends of an interval (inf for a full circle)."""
-    if lim.is_full:
-        return np.full(np.shape(q), np.inf)
-    return np.minimum(
-        np.abs(wrap_angle(q - lim.lower)), np.abs(wrap_angle(q - (lim.lower + lim.span)))
-    )
-
+from ._helpers import (
+    ANGLE,
+    LENGTH,
+    PAPER,
+    TWO_PI,
+    inside_with_slack,
+    intervals,
+)
 
 # -- what_if -----------------------------------------------------------------------
 

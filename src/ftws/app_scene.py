@@ -182,19 +182,13 @@ class SceneWriter:
         elif not self._unchanged(key, layer.vertices, z):
             node = self.nodes.get(key)
             if node is None:
-                self.nodes[key] = self.scene.add_mesh_simple(
+                self._add_fill(
                     key,
-                    layer.vertices,
-                    layer.faces,
-                    color=hex_to_rgb(layer_style.color),
-                    opacity=layer_style.fill_opacity,
-                    side="double",
-                    material="standard",
-                    flat_shading=True,
-                    cast_shadow=False,
-                    receive_shadow=False,
-                    position=(0.0, 0.0, z),
-                    visible=visible,
+                    (layer.vertices, layer.faces),
+                    layer_style.color,
+                    layer_style.fill_opacity,
+                    z,
+                    visible,
                 )
             else:  # inside atomic(): the browser applies both arrays at once
                 node.vertices = layer.vertices
@@ -208,6 +202,32 @@ class SceneWriter:
             layer_style,
             z + layout.EDGE_LIFT * reach,
             visible,
+        )
+
+    def _add_fill(
+        self,
+        key: str,
+        mesh: tuple[np.ndarray, np.ndarray],
+        color: str,
+        opacity: float,
+        z: float,
+        visible: bool,
+    ) -> None:
+        """A new flat fill node: a mesh (vertices, faces) in one colour at height ``z``."""
+        vertices, faces = mesh
+        self.nodes[key] = self.scene.add_mesh_simple(
+            key,
+            vertices,
+            faces,
+            color=hex_to_rgb(color),
+            opacity=opacity,
+            side="double",
+            material="standard",
+            flat_shading=True,
+            cast_shadow=False,
+            receive_shadow=False,
+            position=(0.0, 0.0, z),
+            visible=visible,
         )
 
     def draw_tolerance(self, layer: ToleranceLayer, reach: float, visible: bool) -> None:
@@ -228,19 +248,8 @@ class SceneWriter:
                 node.faces = faces
                 self._place(key, node, z)
             else:
-                self.nodes[key] = self.scene.add_mesh_simple(
-                    key,
-                    vertices,
-                    faces,
-                    color=hex_to_rgb(color),
-                    opacity=TOLERANCE_STYLE.fill_opacity,
-                    side="double",
-                    material="standard",
-                    flat_shading=True,
-                    cast_shadow=False,
-                    receive_shadow=False,
-                    position=(0.0, 0.0, z),
-                    visible=visible,
+                self._add_fill(
+                    key, (vertices, faces), color, TOLERANCE_STYLE.fill_opacity, z, visible
                 )
                 self._fill_colors[key] = color
             self._sent[key] = (vertices, z)

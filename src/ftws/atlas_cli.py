@@ -31,8 +31,12 @@ from typing import TextIO
 
 from .atlas import Atlas, AtlasCell, atlas, atlas_figure
 from .atlas_run import DEFAULT_CONNECT_TIMEOUT
-from .cli_common import add_objective_arguments, objective_kwargs, physical_from_tokens
-from .optimizer import DEFAULT_MAXITER, DEFAULT_POLISH_EVALS, DEFAULT_POPSIZE
+from .cli_common import (
+    add_effort_arguments,
+    add_objective_arguments,
+    objective_kwargs,
+    physical_from_tokens,
+)
 from .probabilities import probability_from_rates
 
 __all__ = ["AtlasProgressBar", "add_atlas_arguments", "format_duration", "run_atlas"]
@@ -221,25 +225,7 @@ def add_atlas_arguments(parser: argparse.ArgumentParser) -> None:
         "about n/2 cells run at once; use this on a cluster with more workers)",
     )
     add_objective_arguments(parser)
-    parser.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
-    parser.add_argument(
-        "--maxiter",
-        type=int,
-        default=DEFAULT_MAXITER,
-        help=f"generations of differential evolution per cell (default: {DEFAULT_MAXITER})",
-    )
-    parser.add_argument(
-        "--popsize",
-        type=int,
-        default=DEFAULT_POPSIZE,
-        help=f"population per searched parameter (default: {DEFAULT_POPSIZE})",
-    )
-    parser.add_argument(
-        "--polish-evals",
-        type=int,
-        default=DEFAULT_POLISH_EVALS,
-        help=f"evaluations of the local polish per cell (default: {DEFAULT_POLISH_EVALS})",
-    )
+    add_effort_arguments(parser, " per cell")
     parser.add_argument("--json", action="store_true", help="print a summary as JSON")
 
 

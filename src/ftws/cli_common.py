@@ -273,12 +273,20 @@ def add_search_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="T",
         help="sum of the link lengths with --optimize-links (default: sum of --links)",
     )
+    add_effort_arguments(parser)
+
+
+def add_effort_arguments(parser: argparse.ArgumentParser, each: str = "") -> None:
+    """``--seed``, ``--maxiter``, ``--popsize``, ``--polish-evals`` of one search.
+
+    ``each`` names what one search is for in the help (``" per cell"`` for the atlas).
+    """
     parser.add_argument("--seed", type=int, default=0, help="random seed (default: 0)")
     parser.add_argument(
         "--maxiter",
         type=int,
         default=DEFAULT_MAXITER,
-        help=f"generations of differential evolution (default: {DEFAULT_MAXITER})",
+        help=f"generations of differential evolution{each} (default: {DEFAULT_MAXITER})",
     )
     parser.add_argument(
         "--popsize",
@@ -290,7 +298,7 @@ def add_search_arguments(parser: argparse.ArgumentParser) -> None:
         "--polish-evals",
         type=int,
         default=DEFAULT_POLISH_EVALS,
-        help=f"evaluations of the local polish (default: {DEFAULT_POLISH_EVALS})",
+        help=f"evaluations of the local polish{each} (default: {DEFAULT_POLISH_EVALS})",
     )
 
 

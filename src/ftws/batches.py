@@ -29,6 +29,7 @@ from .curves import (
     FamilyMember,
     ParamCurve,
     Piece,
+    chord_deviation,
     chord_green,
     coarse_key,
 )
@@ -182,15 +183,7 @@ def sample_many(
         seen_t.append(mid)
         seen_p.append(pm)
         seen_o.append(own)
-        p0, p1 = pts[todo], pts[todo + 1]
-        chord = p1 - p0
-        length = np.hypot(chord[:, 0], chord[:, 1])
-        rel = pm - p0
-        dev = np.abs(chord[:, 0] * rel[:, 1] - chord[:, 1] * rel[:, 0]) / np.where(
-            length > 0, length, 1.0
-        )
-        # A chord much shorter than its mid-point offset is a cusp-like end: refine it too.
-        dev = np.maximum(dev, np.where(length > 0, 0.0, np.hypot(rel[:, 0], rel[:, 1])))
+        dev = chord_deviation(pts[todo], pts[todo + 1], pm)
         bad = (dev > max_error) & ((ts[todo + 1] - ts[todo]) > MIN_PARAM_GAP)
         bad &= count[own] <= CURVE_MAX_SAMPLES  # a stretch past the most samples stops
         # Insert the bad chords' mid-points after their starts; the two halves

@@ -36,6 +36,7 @@ from .tolerances import (
 
 __all__ = [
     "Arc",
+    "chord_deviation",
     "chord_green",
     "coarse_key",
     "ConfigFunction",
@@ -322,15 +323,7 @@ class ParamCurve:
         for _ in range(CURVE_REFINE_ROUNDS):
             mid = 0.5 * (ts[todo] + ts[todo + 1])
             pm = point(mid)
-            p0, p1 = pts[todo], pts[todo + 1]
-            chord = p1 - p0
-            length = np.hypot(chord[:, 0], chord[:, 1])
-            rel = pm - p0
-            dev = np.abs(chord[:, 0] * rel[:, 1] - chord[:, 1] * rel[:, 0]) / np.where(
-                length > 0, length, 1.0
-            )
-            # A chord much shorter than its mid-point offset is a cusp-like end: refine it too.
-            dev = np.maximum(dev, np.where(length > 0, 0.0, np.hypot(rel[:, 0], rel[:, 1])))
+            dev = chord_deviation(pts[todo], pts[todo + 1], pm)
             bad = (dev > max_error) & ((ts[todo + 1] - ts[todo]) > MIN_PARAM_GAP)
             if not bad.any() or len(ts) > CURVE_MAX_SAMPLES:
                 break
@@ -343,6 +336,27 @@ class ParamCurve:
             todo = np.concatenate([new - 1, new])
             todo.sort()
         return ts, pts
+
+
+def chord_deviation(p0: Array, p1: Array, pm: Array) -> Array:
+    """How far each curve strays from its chord ``p0 -> p1`` at its middle point ``pm``.
+
+    The distance of ``pm`` from the chord's line; for a chord of no length (a
+    cusp-like end) the distance of ``pm`` from ``p0``. Rows are points, shape (N, 2).
+
+    Examples
+    --------
+    >>> chord_deviation(np.array([[0.0, 0.0]]), np.array([[2.0, 0.0]]), np.array([[1.0, 0.5]]))
+    array([0.5])
+    """
+    chord = p1 - p0
+    length = np.hypot(chord[:, 0], chord[:, 1])
+    rel = pm - p0
+    dev = np.abs(chord[:, 0] * rel[:, 1] - chord[:, 1] * rel[:, 0]) / np.where(
+        length > 0, length, 1.0
+    )
+    # A chord much shorter than its mid-point offset is a cusp-like end: refine it too.
+    return np.maximum(dev, np.where(length > 0, 0.0, np.hypot(rel[:, 0], rel[:, 1])))
 
 
 Curve = Arc | ParamCurve

@@ -33,7 +33,9 @@ from .atlas import Atlas, AtlasCell, atlas, atlas_figure
 from .atlas_run import DEFAULT_CONNECT_TIMEOUT
 from .cli_common import (
     add_effort_arguments,
+    add_limit_arguments,
     add_objective_arguments,
+    limits_lines,
     objective_kwargs,
     physical_from_tokens,
 )
@@ -193,21 +195,7 @@ def add_atlas_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--png", metavar="FILE", help="write the heat map as PNG")
     parser.add_argument("--svg", metavar="FILE", help="write the heat map as SVG")
     parser.add_argument("--csv", metavar="FILE", help="write the cells as CSV")
-    parser.add_argument(
-        "--physical",
-        nargs="+",
-        metavar="LIMIT",
-        help="physical joint limits in degrees: per joint 'lo hi' or 'none' for a free "
-        "joint, e.g. --physical none -170 170 none (default: all joints free)",
-    )
-    parser.add_argument(
-        "--failures",
-        nargs="+",
-        type=int,
-        default=[1, 2, 3],
-        metavar="JOINT",
-        help="joints that may fail, from 1 2 3 (default: 1 2 3)",
-    )
+    add_limit_arguments(parser)
     parser.add_argument(
         "--asymmetric",
         action="store_true",
@@ -237,11 +225,7 @@ def _ratio(pair: list[float], n: int) -> tuple[float, float, int]:
 
 def _limits_text(cell: AtlasCell) -> list[str]:
     assert cell.artificial is not None
-    out = []
-    for k, (lo, hi) in enumerate(cell.artificial):
-        text = f"±{hi:.4f}°" if lo == -hi else f"[{lo:.4f}°, {hi:.4f}°]"
-        out.append(f"  A{k + 1} = {text}")
-    return out
+    return limits_lines(cell.artificial)
 
 
 def _summary(result: Atlas, computed: int, seconds: float) -> dict[str, object]:

@@ -37,6 +37,7 @@ from .cli_common import (
     add_robot_arguments,
     add_search_arguments,
     artificial_from_args,
+    limits_lines,
     objective_kwargs,
     physical_from_tokens,
     probability_kwargs,
@@ -45,7 +46,6 @@ from .cli_common import (
     write_bytes,
 )
 from .design import (
-    OptimizeResult,
     SweepRow,
     optimize,
     sweep,
@@ -203,14 +203,6 @@ def _add_optimize_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="print the result as JSON")
 
 
-def _format_limits(result: OptimizeResult) -> list[str]:
-    lines = []
-    for k, (lo, hi) in enumerate(result.artificial):
-        text = f"±{hi:.4f}°" if lo == -hi else f"[{lo:.4f}°, {hi:.4f}°]"
-        lines.append(f"  A{k + 1} = {text}")
-    return lines
-
-
 def _run_optimize(args: argparse.Namespace) -> int:
     physical = physical_from_tokens(args.physical)
     goal = objective_kwargs(args, args.failures)
@@ -252,7 +244,7 @@ def _run_optimize(args: argparse.Namespace) -> int:
     lines = [
         head,
         f"  links = [{', '.join(f'{v:g}' for v in result.design.links)}]",
-        *_format_limits(result),
+        *limits_lines(result.artificial),
         f"{result.evaluations} evaluations in {result.seconds:.1f} s (seed {args.seed})",
         "",
         _table(ws),

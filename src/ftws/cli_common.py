@@ -24,12 +24,15 @@ from .probabilities import failure_weights
 
 __all__ = [
     "ProgressBar",
+    "add_effort_arguments",
+    "add_limit_arguments",
     "add_objective_arguments",
     "add_probability_arguments",
     "add_robot_arguments",
     "add_search_arguments",
     "artificial_from_args",
     "fixed_from_tokens",
+    "limits_lines",
     "objective_kwargs",
     "physical_from_tokens",
     "probability_kwargs",
@@ -142,6 +145,11 @@ def add_robot_arguments(parser: argparse.ArgumentParser, *, artificial: bool) ->
             metavar=("LO1", "HI1", "LO2", "HI2", "LO3", "HI3"),
             help="artificial joint limits in degrees, lo hi per joint",
         )
+    add_limit_arguments(parser)
+
+
+def add_limit_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add ``--physical`` and ``--failures`` (for commands that choose the links themselves)."""
     parser.add_argument(
         "--physical",
         nargs="+",
@@ -157,6 +165,21 @@ def add_robot_arguments(parser: argparse.ArgumentParser, *, artificial: bool) ->
         metavar="JOINT",
         help="joints that may fail, from 1 2 3 (default: 1 2 3)",
     )
+
+
+def limits_lines(artificial: Sequence[Sequence[float]]) -> list[str]:
+    """A found design's artificial limits, a line per joint (``±h`` when symmetric), degrees.
+
+    Examples
+    --------
+    >>> limits_lines([(-11, 11), (-100, 90), (0, 360)])
+    ['  A1 = ±11.0000°', '  A2 = [-100.0000°, 90.0000°]', '  A3 = [0.0000°, 360.0000°]']
+    """
+    lines = []
+    for k, (lo, hi) in enumerate(artificial):
+        text = f"±{hi:.4f}°" if lo == -hi else f"[{lo:.4f}°, {hi:.4f}°]"
+        lines.append(f"  A{k + 1} = {text}")
+    return lines
 
 
 def artificial_from_args(args: argparse.Namespace) -> list[list[float]]:

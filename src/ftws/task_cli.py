@@ -30,6 +30,7 @@ from .cli_common import (
     add_robot_arguments,
     add_search_arguments,
     artificial_from_args,
+    limits_lines,
     physical_from_tokens,
     progress_bar,
     search_kwargs,
@@ -187,11 +188,8 @@ def _run_check(args: argparse.Namespace) -> int:
 
 
 def _limits_lines(result: TaskDesignResult) -> list[str]:
-    lines = [f"  links = [{', '.join(f'{v:g}' for v in result.design.links)}]"]
-    for k, (lo, hi) in enumerate(result.artificial):
-        text = f"±{hi:.4f}°" if lo == -hi else f"[{lo:.4f}°, {hi:.4f}°]"
-        lines.append(f"  A{k + 1} = {text}")
-    return lines
+    links = f"  links = [{', '.join(f'{v:g}' for v in result.design.links)}]"
+    return [links, *limits_lines(result.artificial)]
 
 
 def _run_design(args: argparse.Namespace) -> int:

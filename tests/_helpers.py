@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import math
+import time
+from typing import Any
 
 import numpy as np
 import shapely
@@ -273,3 +275,27 @@ def distance_to_walls(q: np.ndarray, lim: JointLimits) -> np.ndarray:
     return np.minimum(
         np.abs(wrap_angle(q - lim.lower)), np.abs(wrap_angle(q - (lim.lower + lim.span)))
     )
+
+
+# -- waiting on the GUI's background jobs (tests of the viser side) ------------------------
+
+
+def wait_until(predicate, timeout: float = 60.0) -> None:
+    """Poll ``predicate`` every 50 ms until it holds; fail after ``timeout`` seconds."""
+    deadline = time.monotonic() + timeout
+    while not predicate():
+        assert time.monotonic() < deadline, "timed out"
+        time.sleep(0.05)
+
+
+def wait_for_progress(job: Any, timeout: float = 120.0) -> None:
+    """Wait until a started search job (Optimise, Design for task) has reported progress."""
+    progressed: list[float] = []
+    original = job._on_progress
+
+    def spy(fraction: float, best: float) -> None:
+        progressed.append(fraction)
+        original(fraction, best)
+
+    job._on_progress = spy
+    wait_until(lambda: len(progressed) > 0, timeout=timeout)

@@ -7,8 +7,6 @@ as the benchmark does, and driven through the same methods its buttons and slide
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import pytest
 
@@ -16,12 +14,7 @@ from ftws import compute
 from ftws import gui as gs
 from ftws.app import Session
 
-
-def _wait(predicate, timeout: float = 60.0) -> None:
-    deadline = time.monotonic() + timeout
-    while not predicate():
-        assert time.monotonic() < deadline, "timed out"
-        time.sleep(0.05)
+from ._helpers import wait_for_progress, wait_until
 
 
 def test_curve_fills_as_a3_is_dragged(session: Session) -> None:
@@ -69,7 +62,7 @@ def test_optimise_moves_only_free_sliders(session: Session) -> None:
     assert job.join(180.0)
     result = panel.last_result
     assert result is not None and not result.stopped and result.success
-    _wait(lambda: session.design.artificial[2] == result.artificial[2])
+    wait_until(lambda: session.design.artificial[2] == result.artificial[2])
     assert session.design.artificial[:2] == before.artificial[:2]
     assert session.worker.wait_idle(30.0)
     assert session.frame.workspace.area("WF") == pytest.approx(result.area, rel=1e-12)
@@ -80,17 +73,9 @@ def test_optimise_moves_only_free_sliders(session: Session) -> None:
 def test_optimise_cancel_keeps_the_design(session: Session) -> None:
     panel = session.studies
     before = session.design
-    progressed = []
     job = panel.start_optimise()
     assert job is not None
-    original = job._on_progress
-
-    def spy(fraction: float, best: float) -> None:
-        progressed.append(fraction)
-        original(fraction, best)
-
-    job._on_progress = spy
-    _wait(lambda: len(progressed) > 0, timeout=120.0)
+    wait_for_progress(job)
     panel.cancel()
     assert job.join(60.0)
     assert panel.last_result is not None and panel.last_result.stopped
@@ -125,7 +110,7 @@ def test_optimise_the_expected_area_with_the_maps_probabilities(session: Session
     assert job.join(180.0)
     result = panel.last_result
     assert result is not None and result.objective == "expected" and result.success
-    _wait(lambda: session.design.artificial[2] == result.artificial[2])
+    wait_until(lambda: session.design.artificial[2] == result.artificial[2])
     assert session.worker.wait_idle(30.0)
     ws = session.frame.workspace
     assert result.score == pytest.approx(ws.expected_area(p), rel=1e-12)

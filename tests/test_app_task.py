@@ -8,7 +8,6 @@ the benchmark does, and driven through the methods its controls call.
 from __future__ import annotations
 
 import json
-import time
 from types import SimpleNamespace
 
 import numpy as np
@@ -17,6 +16,8 @@ import pytest
 from ftws import gui as gs
 from ftws.app import Session
 from ftws.taskfiles import MAX_TASK_POINTS
+
+from ._helpers import wait_for_progress, wait_until
 
 # Fig. 1: (0, 2.1) is in WF, (3.7, 1.3) in W0 only.
 IN_WF, OUT_WF = (0.0, 2.1), (3.7, 1.3)
@@ -215,13 +216,6 @@ def test_save_sends_files_that_load_back(session: Session) -> None:
 DESIGNABLE = b"# ftws task: points\n2.6,0.4\n2.6,-0.4\n"
 
 
-def _wait(predicate, timeout: float = 60.0) -> None:
-    deadline = time.monotonic() + timeout
-    while not predicate():
-        assert time.monotonic() < deadline, "timed out"
-        time.sleep(0.05)
-
-
 def test_design_for_task_moves_the_sliders_and_the_readout_turns_ok(session: Session) -> None:
     panel = session.task
     assert panel.load("two.csv", DESIGNABLE)
@@ -235,7 +229,7 @@ def test_design_for_task_moves_the_sliders_and_the_readout_turns_ok(session: Ses
     assert job.join(180.0)
     result = panel.last_result
     assert result is not None and result.success and result.task_report.ok
-    _wait(lambda: session.design.artificial == result.artificial)
+    wait_until(lambda: session.design.artificial == result.artificial)
     assert session.design.links == before.links and session.design.failures == before.failures
     _settle(session)
     assert panel.view.ok is True and panel.gui_readout.content.startswith(gs.TASK_OK)
@@ -250,17 +244,9 @@ def test_design_for_task_cancel_keeps_the_sliders(session: Session) -> None:
     panel = session.task
     assert panel.load("two.csv", DESIGNABLE)
     before = session.design
-    progressed = []
     job = panel.start_design()
     assert job is not None
-    original = job._on_progress
-
-    def spy(fraction: float, best: float) -> None:
-        progressed.append(fraction)
-        original(fraction, best)
-
-    job._on_progress = spy
-    _wait(lambda: len(progressed) > 0, timeout=120.0)
+    wait_for_progress(job)
     panel.cancel_design()
     assert job.join(60.0)
     assert panel.last_result is not None and panel.last_result.stopped

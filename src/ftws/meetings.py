@@ -247,6 +247,119 @@ def _pair_seeds(da: tuple[Array, ...], db: tuple[Array, ...], scale: float) -> t
     return ta[seeds], tb[nearest]
 
 
+def _ragged(starts: IntArray, counts: IntArray) -> tuple[IntArray, IntArray]:
+    """``concatenate([arange(s, s + c) for s, c in zip(starts, counts)])`` and each one's row."""
+    total = int(counts.sum())
+    row = np.repeat(np.arange(len(counts), dtype=np.intp), counts)
+    first = np.cumsum(counts) - counts
+    return np.arange(total, dtype=np.intp) - first[row] + starts[row], row
+
+
+def _all_pair_seeds(
+    data: dict[int, tuple[Array, ...]], pairs: Sequence[tuple[int, int]], scale: float
+) -> list[tuple[Array, Array]]:
+    """:func:`_pair_seeds` of many pairs of curves ``(i, j)``, ``i != j``, in one array pass.
+
+    Every pair's box tests, the distances of its points of ``a`` to its
+    segments of ``b``, the local minima and the nearest samples of ``b`` are
+    those of :func:`_pair_seeds` (the same float operations, element by
+    element, on the pairs' entries side by side), so the seeds are the same.
+    ``data`` holds each curve's :func:`_polyline_data`. Where a polyline holds
+    a NaN (whose ``argmin`` rule the side-by-side search does not follow) the
+    pairs go one at a time.
+    """
+    none = np.zeros(0)
+    out: list[tuple[Array, Array]] = [(none, none)] * len(pairs)
+    if not pairs:
+        return out
+    keys = sorted(data)
+    if any(not np.isfinite(data[k][1]).all() for k in keys):
+        return [_pair_seeds(data[i], data[j], scale) for i, j in pairs]
+    coarse = CURVE_COARSE_ERROR * scale
+    pos = {k: n for n, k in enumerate(keys)}
+    lo = np.array([data[k][2] for k in keys]).reshape(-1, 2)
+    hi = np.array([data[k][3] for k in keys]).reshape(-1, 2)
+    step = np.array([float(data[k][4]) for k in keys])
+    n_pts = np.array([len(data[k][0]) for k in keys], dtype=np.intp)
+    n_seg = np.array([len(data[k][5]) for k in keys], dtype=np.intp)
+    pt_at = np.cumsum(n_pts) - n_pts
+    seg_at = np.cumsum(n_seg) - n_seg
+    ts = np.concatenate([data[k][0] for k in keys])
+    pts = np.concatenate([data[k][1] for k in keys]).reshape(-1, 2)
+    px, py = pts[:, 0].copy(), pts[:, 1].copy()
+    s0 = np.concatenate([data[k][5] for k in keys]).reshape(-1, 2)
+    s1 = np.concatenate([data[k][6] for k in keys]).reshape(-1, 2)
+    slox, sloy, shix, shiy = (np.concatenate([data[k][c] for k in keys]) for c in (11, 12, 13, 14))
+    ia = np.array([pos[i] for i, _ in pairs], dtype=np.intp)
+    ib = np.array([pos[j] for _, j in pairs], dtype=np.intp)
+    # Cheap rejection: bounding boxes apart.
+    apart = (lo[ia] > hi[ib] + 2 * coarse).any(axis=1) | (lo[ib] > hi[ia] + 2 * coarse).any(axis=1)
+    live = np.flatnonzero(~apart)
+    if len(live) == 0:
+        return out
+    ia, ib = ia[live], ib[live]
+    reach = 2 * coarse + 0.5 * step[ia]
+    blo, bhi = lo[ib] - reach[:, None], hi[ib] + reach[:, None]
+    alo, ahi = lo[ia] - reach[:, None], hi[ia] + reach[:, None]
+    # Every pair's points of a (entries e, pair pe) and segments of b (g, pg).
+    e, pe = _ragged(pt_at[ia], n_pts[ia])
+    inside = (px[e] >= blo[pe, 0]) & (px[e] <= bhi[pe, 0])
+    inside &= (py[e] >= blo[pe, 1]) & (py[e] <= bhi[pe, 1])
+    g, pg = _ragged(seg_at[ib], n_seg[ib])
+    segs = (shix[g] >= alo[pg, 0]) & (slox[g] <= ahi[pg, 0])
+    segs &= (shiy[g] >= alo[pg, 1]) & (sloy[g] <= ahi[pg, 1])
+    # Distance of each point inside to the nearest of its pair's segments.
+    sel_s = np.flatnonzero(segs)
+    per_pair = np.bincount(pg[sel_s], minlength=len(live))
+    first_s = np.cumsum(per_pair) - per_pair
+    sel_p = np.flatnonzero(inside & (per_pair[pe] > 0))
+    dist = np.full(len(e), np.inf)
+    if len(sel_p):
+        count = per_pair[pe[sel_p]]
+        seg_c, row_c = _ragged(first_s[pe[sel_p]], count)
+        gs = g[sel_s]
+        a0_s = s0[gs]
+        d_s = s1[gs] - a0_s
+        len2_s = np.einsum("ij,ij->i", d_s, d_s)
+        a0, d, len2 = a0_s[seg_c], d_s[seg_c], len2_s[seg_c]
+        p = pts[e[sel_p]][row_c]
+        rel = p - a0
+        with np.errstate(divide="ignore", invalid="ignore"):
+            u = np.einsum("ij,ij->i", rel, d) / np.where(len2 > 0, len2, 1.0)
+            u = np.minimum(np.maximum(u, 0.0), 1.0)
+        foot = a0 + u[:, None] * d
+        dc = np.hypot(p[:, 0] - foot[:, 0], p[:, 1] - foot[:, 1])
+        dist[sel_p] = np.minimum.reduceat(dc, np.cumsum(count) - count)
+    # Near local minima along a, each pair's first and last point with one neighbour.
+    near = dist < reach[pe]
+    head = np.ones(len(e), dtype=bool)
+    head[1:] = pe[1:] != pe[:-1]
+    tail = np.ones(len(e), dtype=bool)
+    tail[:-1] = pe[1:] != pe[:-1]
+    left = np.concatenate([[np.inf], dist[:-1]])
+    left[head] = np.inf
+    right = np.concatenate([dist[1:], [np.inf]])
+    right[tail] = np.inf
+    seeds = np.flatnonzero(near & (dist <= left) & (dist <= right))
+    if len(seeds) == 0:
+        return out
+    # The nearest sample of b to each seed (the first of equals, as argmin).
+    ps = pe[seeds]
+    cand, row = _ragged(pt_at[ib[ps]], n_pts[ib[ps]])
+    sa = pts[e[seeds]]
+    vals = np.hypot(px[cand] - sa[row, 0], py[cand] - sa[row, 1])
+    starts = np.cumsum(n_pts[ib[ps]]) - n_pts[ib[ps]]
+    best = np.minimum.reduceat(vals, starts)
+    hit = np.flatnonzero(vals == best[row])
+    nearest = cand[hit[np.searchsorted(hit, starts)]]
+    s_all, t_all = ts[e[seeds]], ts[nearest]
+    cuts = np.searchsorted(ps, np.arange(len(live) + 1)).tolist()
+    for k, n in enumerate(live.tolist()):
+        if cuts[k + 1] > cuts[k]:
+            out[n] = (s_all[cuts[k] : cuts[k + 1]], t_all[cuts[k] : cuts[k + 1]])
+    return out
+
+
 def curve_meetings(
     curves: Sequence[ParamCurve], pairs: Sequence[tuple[int, int]], scale: float
 ) -> list[list[tuple[float, float]]]:
@@ -264,14 +377,14 @@ def curve_meetings(
     out: list[list[tuple[float, float]]] = [[] for _ in pairs]
     found: list[tuple[Array, Array]] = []
     data: dict[int, tuple[Array, ...]] = {}
-    for i, j in pairs:
-        if i == j:
-            found.append(_self_seeds(curves[i], scale))
-            continue
+    others = [(i, j) for i, j in pairs if i != j]
+    for i, j in others:
         for k in (i, j):
             if k not in data:
                 data[k] = _polyline_data(curves[k], scale)
-        found.append(_pair_seeds(data[i], data[j], scale))
+    seeds = iter(_all_pair_seeds(data, others, scale))
+    for i, j in pairs:
+        found.append(_self_seeds(curves[i], scale) if i == j else next(seeds))
     sizes = np.array([len(s0) for s0, _ in found], dtype=np.intp)
     if sizes.sum() == 0:
         return out

@@ -8,24 +8,32 @@ import numpy as np
 
 from ftws.boundaries import candidates
 from ftws.curves import ParamCurve
-from ftws.meetings import _all_pair_seeds, _pair_seeds, _polyline_data, prefetch_samples
+from ftws.meetings import (
+    _all_pair_seeds,
+    _all_self_seeds,
+    _pair_seeds,
+    _polyline_data,
+    _self_seeds,
+    prefetch_samples,
+)
 from ftws.robot import Robot
+
+ROBOTS = [  # the paper's robot with B = +-170 deg, and the Kinova-joint arm (issue 10)
+    Robot.from_degrees([1, 2, 1], [(-11, 11), (-100, 100), (-150, 150)], [(-170, 170)] * 3),
+    Robot.from_degrees(
+        [0.4454, 0.3143, 0.2553],
+        [(-33.11, 33.11), (-68.11, 36.98), (-102.29, 107.04)],
+        [(-128.9, 128.9), (-147.8, 147.8), (-120.3, 120.3)],
+    ),
+]
 
 
 def test_pair_seeds_of_all_pairs_are_each_pairs_own() -> None:
     # Issue 10: the meeting seeds of every pair of curves that are not circles
     # (corner traces, nJ_i = 0 curves) are searched side by side; they must be
     # exactly the seeds each pair finds alone (the same floats).
-    robots = [
-        Robot.from_degrees([1, 2, 1], [(-11, 11), (-100, 100), (-150, 150)], [(-170, 170)] * 3),
-        Robot.from_degrees(
-            [0.4454, 0.3143, 0.2553],
-            [(-33.11, 33.11), (-68.11, 36.98), (-102.29, 107.04)],
-            [(-128.9, 128.9), (-147.8, 147.8), (-120.3, 120.3)],
-        ),
-    ]
     seeds = 0
-    for robot in robots:
+    for robot in ROBOTS:
         scale = float(sum(robot.links))
         for region in ("W2", "W3"):
             params = [c for c in candidates(robot, region) if isinstance(c, ParamCurve)]
@@ -37,3 +45,20 @@ def test_pair_seeds_of_all_pairs_are_each_pairs_own() -> None:
                 assert np.array_equal(s, s0) and np.array_equal(t, t0)
                 seeds += len(s0)
     assert seeds > 0  # some pairs come close: the seeds themselves are compared
+
+
+def test_self_crossing_seeds_of_all_curves_are_each_curves_own() -> None:
+    # Issue 10: the self-crossing seeds of every curve of a region are searched
+    # side by side (chord blocks never across two curves); they must be exactly
+    # the seeds each curve finds alone, in the same order.
+    seeds = 0
+    for robot in ROBOTS:
+        scale = float(sum(robot.links))
+        for region in ("W2", "W3"):
+            params = [c for c in candidates(robot, region) if isinstance(c, ParamCurve)]
+            prefetch_samples(params, scale)
+            for curve, (s, t) in zip(params, _all_self_seeds(params, scale)):
+                s0, t0 = _self_seeds(curve, scale)
+                assert np.array_equal(s, s0) and np.array_equal(t, t0)
+                seeds += len(s0)
+    assert seeds > 0  # some curves cross themselves: the seeds themselves are compared

@@ -272,13 +272,20 @@ def _all_pair_seeds(
     out: list[tuple[Array, Array]] = [(none, none)] * len(pairs)
     if not pairs:
         return out
-    keys = sorted(data)
-    if any(not np.isfinite(data[k][1]).all() for k in keys):
-        return [_pair_seeds(data[i], data[j], scale) for i, j in pairs]
     coarse = CURVE_COARSE_ERROR * scale
-    pos = {k: n for n, k in enumerate(keys)}
+    # Cheap rejection: bounding boxes apart.
+    keys = sorted(data)
     lo = np.array([data[k][2] for k in keys]).reshape(-1, 2)
     hi = np.array([data[k][3] for k in keys]).reshape(-1, 2)
+    pos = {k: n for n, k in enumerate(keys)}
+    ia = np.array([pos[i] for i, _ in pairs], dtype=np.intp)
+    ib = np.array([pos[j] for _, j in pairs], dtype=np.intp)
+    apart = (lo[ia] > hi[ib] + 2 * coarse).any(axis=1) | (lo[ib] > hi[ia] + 2 * coarse).any(axis=1)
+    live = np.flatnonzero(~apart)
+    if len(live) == 0:
+        return out
+    if any(not np.isfinite(data[k][1]).all() for k in keys):
+        return [_pair_seeds(data[i], data[j], scale) for i, j in pairs]
     step = np.array([float(data[k][4]) for k in keys])
     n_pts = np.array([len(data[k][0]) for k in keys], dtype=np.intp)
     n_seg = np.array([len(data[k][5]) for k in keys], dtype=np.intp)
@@ -290,13 +297,6 @@ def _all_pair_seeds(
     s0 = np.concatenate([data[k][5] for k in keys]).reshape(-1, 2)
     s1 = np.concatenate([data[k][6] for k in keys]).reshape(-1, 2)
     slox, sloy, shix, shiy = (np.concatenate([data[k][c] for k in keys]) for c in (11, 12, 13, 14))
-    ia = np.array([pos[i] for i, _ in pairs], dtype=np.intp)
-    ib = np.array([pos[j] for _, j in pairs], dtype=np.intp)
-    # Cheap rejection: bounding boxes apart.
-    apart = (lo[ia] > hi[ib] + 2 * coarse).any(axis=1) | (lo[ib] > hi[ia] + 2 * coarse).any(axis=1)
-    live = np.flatnonzero(~apart)
-    if len(live) == 0:
-        return out
     ia, ib = ia[live], ib[live]
     reach = 2 * coarse + 0.5 * step[ia]
     blo, bhi = lo[ib] - reach[:, None], hi[ib] + reach[:, None]
@@ -383,8 +383,10 @@ def curve_meetings(
             if k not in data:
                 data[k] = _polyline_data(curves[k], scale)
     seeds = iter(_all_pair_seeds(data, others, scale))
+    selves = [i for i, j in pairs if i == j]
+    crossings = iter(_all_self_seeds([curves[i] for i in selves], scale))
     for i, j in pairs:
-        found.append(_self_seeds(curves[i], scale) if i == j else next(seeds))
+        found.append(next(crossings) if i == j else next(seeds))
     sizes = np.array([len(s0) for s0, _ in found], dtype=np.intp)
     if sizes.sum() == 0:
         return out
@@ -494,6 +496,79 @@ def _self_seeds(a: ParamCurve, scale: float) -> tuple[Array, Array]:
         return none, none
     i, j, u, v = i[hit], j[hit], u[hit], v[hit]
     return ts[i] + u * (ts[i + 1] - ts[i]), ts[j] + v * (ts[j + 1] - ts[j])
+
+
+def _all_self_seeds(curves: Sequence[ParamCurve], scale: float) -> list[tuple[Array, Array]]:
+    """:func:`_self_seeds` of many curves, in one array pass for all of them.
+
+    The curves' fine polylines are laid end to end, each cut into its own
+    blocks of CHORD_BLOCK chords, and the chord pairs of each curve found as
+    :func:`_chord_pairs` finds them (blocks paired only within a curve); the
+    crossings are then tested for all pairs together. The same pairs, in the
+    same order, and the same float operations element by element: the same
+    seeds as each curve alone.
+    """
+    none = np.zeros(0)
+    out: list[tuple[Array, Array]] = [(none, none)] * len(curves)
+    polys = [_coarse(c, SELF_COARSE_ERROR * scale) for c in curves]
+    use = [k for k, (_, pts) in enumerate(polys) if len(pts) - 1 >= 3]
+    if not use:
+        return out
+    ts = np.concatenate([polys[k][0] for k in use])
+    pts = np.concatenate([polys[k][1] for k in use])
+    m = np.array([len(polys[k][1]) - 1 for k in use], dtype=np.intp)
+    pt_at = np.cumsum(m + 1) - (m + 1)
+    ch_at = np.cumsum(m) - m
+    start, owner = _ragged(pt_at, m)  # each chord's first point, and its curve
+    p0, p1 = pts[start], pts[start + 1]
+    eps = CHORD_BOX_SLACK * scale
+    lo = np.minimum(p0, p1) - eps
+    hi = np.maximum(p0, p1) + eps
+    size = CHORD_BLOCK
+    n_blocks = -(-m // size)
+    local, block_owner = _ragged(np.zeros(len(m), dtype=np.intp), n_blocks)
+    starts = ch_at[block_owner] + local * size
+    blo = np.minimum.reduceat(lo, starts, axis=0)
+    bhi = np.maximum.reduceat(hi, starts, axis=0)
+    block_at = np.cumsum(n_blocks) - n_blocks
+    tri = [_triu(int(nb), 0) for nb in n_blocks.tolist()]
+    bi = np.concatenate([b0 + t[0] for b0, t in zip(block_at.tolist(), tri)])
+    bj = np.concatenate([b0 + t[1] for b0, t in zip(block_at.tolist(), tri)])
+    near = np.all((blo[bi] <= bhi[bj]) & (blo[bj] <= bhi[bi]), axis=1)
+    bi, bj = bi[near], bj[near]
+    oi, oj = _block_offsets(size)
+    i = (starts[bi][:, None] + oi[None]).ravel()
+    j = (starts[bj][:, None] + oj[None]).ravel()
+    end = (ch_at + m)[block_owner[bi]]
+    keep = (j < np.repeat(end, size * size)) & (j >= i + 2)
+    i, j = i[keep], j[keep]
+    lox, loy, hix, hiy = lo[:, 0].copy(), lo[:, 1].copy(), hi[:, 0].copy(), hi[:, 1].copy()
+    keep = (lox[i] <= hix[j]) & (lox[j] <= hix[i])
+    keep &= loy[i] <= hiy[j]
+    keep &= loy[j] <= hiy[i]
+    i, j = i[keep], j[keep]
+    order = np.lexsort((j, i))
+    i, j = i[order], j[order]
+    # Crossing chords, as _self_seeds tests them.
+    d = p1 - p0
+    r, q = d[i], d[j]
+    w = p0[j] - p0[i]
+    den = r[:, 0] * q[:, 1] - r[:, 1] * q[:, 0]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u = (w[:, 0] * q[:, 1] - w[:, 1] * q[:, 0]) / den
+        v = (w[:, 0] * r[:, 1] - w[:, 1] * r[:, 0]) / den
+    hit = (den != 0) & (u >= 0) & (u <= 1) & (v >= 0) & (v <= 1)
+    if not hit.any():
+        return out
+    i, j, u, v = i[hit], j[hit], u[hit], v[hit]
+    si, sj = start[i], start[j]
+    s_all = ts[si] + u * (ts[si + 1] - ts[si])
+    t_all = ts[sj] + v * (ts[sj + 1] - ts[sj])
+    cuts = np.searchsorted(owner[i], np.arange(len(use) + 1)).tolist()
+    for n, k in enumerate(use):
+        if cuts[n + 1] > cuts[n]:
+            out[k] = (s_all[cuts[n] : cuts[n + 1]], t_all[cuts[n] : cuts[n + 1]])
+    return out
 
 
 def _coarse(curve: Curve, max_error: float) -> tuple[Array, Array]:

@@ -26,7 +26,10 @@ import numpy.typing as npt
 from .curves import (
     Arc,
     Curve,
+    FamilyFunction,
     FamilyMember,
+    ForwardMap,
+    KinematicFamily,
     ParamCurve,
     Piece,
     chord_deviation,
@@ -76,8 +79,17 @@ def batch_points(curves: Sequence[ParamCurve], t: Array, which: IntArray) -> Arr
     func = first.func
     if isinstance(func, FamilyMember):
         members = np.array([_member(c) for c in curves], dtype=np.intp)
-        return first.forward(func.family(t, members[which]))
+        return _family_points(func.family, first.forward, t, members[which])
     return first.forward(func(t))
+
+
+def _family_points(
+    family: FamilyFunction, forward: ForwardMap, t: Array, member: IntArray
+) -> Array:
+    """``forward(family(t, member))``, straight from the family where it maps to points itself."""
+    if isinstance(family, KinematicFamily) and forward is family.forward:
+        return family.points(t, member)
+    return forward(family(t, member))
 
 
 def _member(curve: ParamCurve) -> int:
@@ -361,7 +373,7 @@ class CurveBatch:
         head = self._heads[g]
         func = head.func
         if isinstance(func, FamilyMember):
-            return head.forward(func.family(t, self._members[rows]))
+            return _family_points(func.family, head.forward, t, self._members[rows])
         return head.forward(func(t))
 
     def points(self, t: Array, rows: IntArray) -> Array:

@@ -44,6 +44,7 @@ __all__ = [
     "FamilyFunction",
     "FamilyMember",
     "ForwardMap",
+    "KinematicFamily",
     "ParamCurve",
     "Piece",
     "restrict_curve",
@@ -178,6 +179,41 @@ class Arc:
         """Samples of the whole arc and their points, within ``max_error``."""
         ts = self.samples(self.t0, self.t1, max_error)
         return ts, self.point(ts)
+
+
+class KinematicFamily:
+    """A family of curves that also maps its members' parameters straight to points.
+
+    Called as ``family(t, member)`` it gives configurations, as any
+    :data:`FamilyFunction`; ``points(t, member)`` gives the same as
+    ``forward(family(t, member))`` bit for bit (the same float operations,
+    each made once where both need it), for the family's own map
+    ``forward``. Curves whose forward map is that one are evaluated through
+    ``points`` where many are evaluated together
+    (:class:`~ftws.batches.CurveBatch`).
+
+    Examples
+    --------
+    >>> class Lines(KinematicFamily):  # member m is the line q = (t, m t); forward keeps q
+    ...     def __init__(self):
+    ...         self.forward = lambda q: q
+    ...     def __call__(self, t, member):
+    ...         return np.stack([t, member * t], axis=-1)
+    ...     def points(self, t, member):
+    ...         return self(t, member)
+    >>> Lines().points(np.array([1.0]), np.array([3])).tolist()
+    [[1.0, 3.0]]
+    """
+
+    forward: ForwardMap
+
+    def __call__(self, t: Array, member: IntArray) -> Array:
+        """Configurations of members ``member[k]`` at ``t[k]``, shape (M, n_joints)."""
+        raise NotImplementedError
+
+    def points(self, t: Array, member: IntArray) -> Array:
+        """``forward(self(t, member))``, shape (M, 2), bit for bit."""
+        raise NotImplementedError
 
 
 @dataclass(frozen=True, eq=False)

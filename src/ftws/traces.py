@@ -34,7 +34,7 @@ import numpy as np
 import numpy.typing as npt
 
 from .angles import in_interval
-from .curves import FamilyFunction, FamilyMember, ParamCurve
+from .curves import FamilyFunction, FamilyMember, KinematicFamily, ParamCurve
 from .kinematics import forward_kinematics
 from .robot import JointLimits
 from .searches import section_search
@@ -51,6 +51,25 @@ _PI = np.pi
 
 
 def corner_family(
+    links: Sequence[float],
+    locked: int,
+    pairs: Sequence[tuple[Face, Face]],
+    ranges: Sequence[JointLimits],
+) -> tuple[FamilyFunction, list[float]]:
+    """The corners where both elbow branches sit on a pair of limit faces, as one family.
+
+    See :func:`_generic_corner_family`, which this is: with joint 2 or 3
+    locked every pair has its first face on joint 1, and the family is a
+    :class:`_CornerFamily` (one pass for every member, its points straight
+    from the closed form), bit for bit the same; with joint 1 locked (one
+    evaluation per region) it is the generic family.
+    """
+    if locked != 1 and all(ja == 1 for (ja, _), _ in pairs):
+        return _CornerFamily.of(links, locked, pairs, ranges)
+    return _generic_corner_family(links, locked, pairs, ranges)
+
+
+def _generic_corner_family(
     links: Sequence[float],
     locked: int,
     pairs: Sequence[tuple[Face, Face]],
@@ -145,6 +164,212 @@ def corner_family(
         return q
 
     return family, [float(v) for v in sign_m]
+
+
+class _CornerFamily(KinematicFamily):
+    """:func:`_generic_corner_family` with joint 2 or 3 locked: every member in one pass.
+
+    Every pair has its first face on joint 1 (``q1 = va``, its free joint
+    ``ka``); the second is on joint 1 too (a *same* member, two corners, sign
+    +-1) or on the other healthy joint (a *cross* member: the box corner
+    mirrored). The generic family evaluates each kind alone; here the terms
+    both kinds share (the first face's circle, the trigonometry of
+    ``vb + theta``) are computed once for all members, each kind's own terms
+    for all members, and each member keeps its kind's: the same float
+    operations on the same operands, so the same configurations.
+    :meth:`points` also shares the forward map's first terms with the
+    circles (``f(q) = c_a + l3 e(a2 + qa)`` with joint 2 locked).
+    """
+
+    def __init__(
+        self,
+        links: Sequence[float],
+        locked: int,
+        va_m: Array,
+        vb_m: Array,
+        sign_m: Array,
+        same_m: npt.NDArray[np.bool_],
+        ranges: Sequence[JointLimits],
+    ) -> None:
+        l1, l2, l3 = (float(v) for v in links)
+        self.lengths = (l1, l2, l3)
+        self.forward = functools.partial(forward_kinematics, self.lengths)
+        self.locked = locked
+        self.ka = 6 - locked - 1
+        self.tol = TANGENT_TOL * (l1 + l2 + l3)
+        self.va_m, self.vb_m, self.sign_m, self.same_m = va_m, vb_m, sign_m, same_m
+        self.kinds = (bool(same_m.any()), bool((~same_m).any()))
+        # The member constants of each face's circle and of the box corner.
+        self.c1xa, self.c1ya = l1 * np.cos(va_m), l1 * np.sin(va_m)
+        self.c1xb, self.c1yb = l1 * np.cos(vb_m), l1 * np.sin(vb_m)
+        if locked == 3:
+            self.cpx, self.cpy = l1 + l2 * np.cos(vb_m), l2 * np.sin(vb_m)
+            self.a2_m = va_m + vb_m  # q1 + q2 of the box corner
+            self.c12x = self.c1xa + l2 * np.cos(self.a2_m)
+            self.c12y = self.c1ya + l2 * np.sin(self.a2_m)
+        # The free joints' ranges: the first face's (ka), the second's per kind.
+        self.lim_a = ranges[self.ka - 1]
+        self.lim_same, self.lim_cross = ranges[self.ka - 1], ranges[0]
+
+    @classmethod
+    def of(
+        cls,
+        links: Sequence[float],
+        locked: int,
+        pairs: Sequence[tuple[Face, Face]],
+        ranges: Sequence[JointLimits],
+    ) -> tuple[_CornerFamily, list[float]]:
+        """The family of ``pairs`` (first faces on joint 1) and the sign of each member."""
+        rows: list[tuple[float, float, float, bool]] = []
+        for (ja, va), (jb, vb) in pairs:
+            for sign in (1.0, -1.0) if ja == jb else (0.0,):
+                rows.append((va, vb, sign, ja == jb))
+        va_m = np.array([r[0] for r in rows])
+        vb_m = np.array([r[1] for r in rows])
+        sign_m = np.array([r[2] for r in rows])
+        same_m = np.array([r[3] for r in rows], dtype=bool)
+        family = cls(links, locked, va_m, vb_m, sign_m, same_m, ranges)
+        return family, [float(v) for v in sign_m]
+
+    def _solve(self, t: Array, m: IntArray) -> tuple[Array, BoolArray, tuple[Array, ...]]:
+        """``qa``, whether each member is defined, and the terms :meth:`points` reuses."""
+        l1, l2, l3 = self.lengths
+        has_same, has_cross = self.kinds
+        same = self.same_m[m]
+        if has_same and has_cross:
+            has_same, has_cross = bool(same.any()), not bool(same.all())
+            has_same |= not has_cross  # no members at all: either kind's empty arrays
+        mixed = has_same and has_cross
+        va, vb = self.va_m[m], self.vb_m[m]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            if self.locked == 2:
+                # First face: joint 3 on the circle about joint 2 (q1 = va, q2 = t).
+                a2 = va + t
+                cax = self.c1xa[m] + l2 * np.cos(a2)
+                cay = self.c1ya[m] + l2 * np.sin(a2)
+                ra: Array | float = l3
+                oa = a2
+                b2 = vb + t
+                cos_b2, sin_b2 = np.cos(b2), np.sin(b2)
+                if has_same:  # second face q1 = vb: the same circle about another joint 2
+                    sx = self.c1xb[m] + l2 * cos_b2
+                    sy = self.c1yb[m] + l2 * sin_b2
+                    s_r: Array | float = l3
+                    s_o = b2
+                if has_cross:  # second face q3 = vb: joint 1 turns, the tip about the base
+                    px = l1 + l2 * np.cos(t) + l3 * cos_b2
+                    py = l2 * np.sin(t) + l3 * sin_b2
+                    x_r, x_o = np.hypot(px, py), np.arctan2(py, px)
+            else:
+                # First face: joint 2 on the circle about joint 1 (q1 = va, q3 = t).
+                cos_t, sin_t = np.cos(t), np.sin(t)
+                wx, wy = l2 + l3 * cos_t, l3 * sin_t
+                w_r, w_o = np.hypot(wx, wy), np.arctan2(wy, wx)
+                cax, cay = self.c1xa[m], self.c1ya[m]
+                ra = w_r
+                oa = va + w_o
+                if has_same:  # second face q1 = vb: the same circle about another joint 1
+                    sx, sy = self.c1xb[m], self.c1yb[m]
+                    s_r, s_o = w_r, vb + w_o
+                if has_cross:  # second face q2 = vb: joint 1 turns, the tip about the base
+                    a3 = vb + t
+                    px = self.cpx[m] + l3 * np.cos(a3)
+                    py = self.cpy[m] + l3 * np.sin(a3)
+                    x_r, x_o = np.hypot(px, py), np.arctan2(py, px)
+            if mixed:
+                cbx: Array | float = np.where(same, sx, 0.0)
+                cby: Array | float = np.where(same, sy, 0.0)
+                rb: Array | float = np.where(same, s_r, x_r)
+                ob = np.where(same, s_o, x_o)
+            elif has_same:
+                cbx, cby, rb, ob = sx, sy, s_r, s_o
+            else:
+                cbx, cby, rb, ob = 0.0, 0.0, x_r, x_o
+            dx, dy = cbx - cax, cby - cay
+            dist = np.hypot(dx, dy)
+            ux, uy = dx / dist, dy / dist
+            if has_same:  # the two meeting points of the circles
+                ra2 = ra * ra
+                along = (dist * dist + ra2 - rb * rb) / (2 * dist)
+                h2 = ra2 - along * along
+                ok_s = (dist > self.tol) & (h2 >= 0)
+                sh = self.sign_m[m] * np.sqrt(np.where(ok_s, h2, 0.0))
+                qx = cax + along * ux - sh * uy
+                qy = cay + along * uy + sh * ux
+            if has_cross:  # the box corner on both faces, mirrored across the line of centres
+                if self.locked == 2:
+                    a3 = a2 + vb
+                    p0x = cax + l3 * np.cos(a3)
+                    p0y = cay + l3 * np.sin(a3)
+                else:
+                    a3 = self.a2_m[m] + t
+                    p0x = self.c12x[m] + l3 * np.cos(a3)
+                    p0y = self.c12y[m] + l3 * np.sin(a3)
+                along = (p0x - cax) * ux + (p0y - cay) * uy
+                rx = 2 * (cax + along * ux) - p0x
+                ry = 2 * (cay + along * uy) - p0y
+                ok_x = dist > self.tol
+            if mixed:
+                px, py = np.where(same, qx, rx), np.where(same, qy, ry)
+                ok = np.where(same, ok_s, ok_x)
+            elif has_same:
+                px, py, ok = qx, qy, ok_s
+            else:
+                px, py, ok = rx, ry, ok_x
+            qa = np.arctan2(py - cay, px - cax) - oa
+            qb = np.arctan2(py - cby, px - cbx) - ob
+            # in_interval of each, here where NaN and infinities stay quiet.
+            lim = self.lim_a
+            if lim.span < TWO_PI:
+                ok &= np.mod(qa - lim.lower, TWO_PI) <= lim.span
+            lim_s, lim_x = self.lim_same, self.lim_cross
+            if mixed:
+                in_s = _in_range(qb, lim_s)
+                in_x = _in_range(qb, lim_x)
+                if in_s is not None or in_x is not None:
+                    ok &= np.where(
+                        same, True if in_s is None else in_s, True if in_x is None else in_x
+                    )
+            else:
+                inside = _in_range(qb, lim_s if has_same else lim_x)
+                if inside is not None:
+                    ok &= inside
+        return qa, ok, (va, oa, cax, cay)
+
+    def __call__(self, t: Array, member: IntArray) -> Array:
+        """Configurations of members ``member[k]`` at lock angles ``t[k]`` (NaN where undefined)."""
+        qa, ok, (va, _, _, _) = self._solve(t, member)
+        q = np.empty(t.shape + (3,))
+        q[..., self.locked - 1] = t
+        q[..., 0] = va
+        q[..., self.ka - 1] = qa
+        q[~ok] = np.nan
+        return q
+
+    def points(self, t: Array, member: IntArray) -> Array:
+        """``forward(self(t, member))``: the tip, with the circles' terms the forward map shares."""
+        l1, l2, l3 = self.lengths
+        qa, ok, (va, oa, cax, cay) = self._solve(t, member)
+        out = np.empty(t.shape + (2,))
+        if self.locked == 2:  # q = (va, t, qa): f = c1 + l2 e(va + t) + l3 e(va + t + qa)
+            a3 = oa + qa
+            out[..., 0] = cax + l3 * np.cos(a3)
+            out[..., 1] = cay + l3 * np.sin(a3)
+        else:  # q = (va, qa, t): f = c1 + l2 e(va + qa) + l3 e(va + qa + t)
+            a2 = va + qa
+            a3 = a2 + t
+            out[..., 0] = cax + l2 * np.cos(a2) + l3 * np.cos(a3)
+            out[..., 1] = cay + l2 * np.sin(a2) + l3 * np.sin(a3)
+        out[~ok] = np.nan
+        return out
+
+
+def _in_range(angle: Array, lim: JointLimits) -> npt.NDArray[np.bool_] | None:
+    """in_interval of ``angle`` where NaN stays quiet; None for a joint that turns freely."""
+    if lim.span < TWO_PI:
+        inside: npt.NDArray[np.bool_] = np.mod(angle - lim.lower, TWO_PI) <= lim.span
+        return inside
+    return None
 
 
 class _Trig:
@@ -336,7 +561,12 @@ def family_runs(
     MERGE_TOL), each with a :class:`~ftws.curves.FamilyMember` of the family.
     """
     lengths = (float(links[0]), float(links[1]), float(links[2]))
-    forward = functools.partial(forward_kinematics, lengths)
+    # A family that maps to points itself is evaluated through them (the same floats).
+    forward = (
+        family.forward
+        if isinstance(family, KinematicFamily)
+        else functools.partial(forward_kinematics, lengths)
+    )
     scale = float(sum(lengths))
     n = len(fams)
     ts = np.linspace(t0, t1, samples)

@@ -1,0 +1,60 @@
+"""The corner-trace family (ftws.traces): the one-pass family is the generic one, bit for bit."""
+
+from __future__ import annotations
+
+import numpy as np
+import numpy.typing as npt
+
+from ftws.names import JOINTS
+from ftws.robot import Robot
+from ftws.traces import _CornerFamily, _generic_corner_family, corner_family
+
+ROBOTS = [  # B = +-170 deg (symmetric), the Kinova-joint arm, and asymmetric limits
+    Robot.from_degrees([1, 2, 1], [(-11, 11), (-100, 100), (-150, 150)], [(-170, 170)] * 3),
+    Robot.from_degrees(
+        [0.4454, 0.3143, 0.2553],
+        [(-33.11, 33.11), (-68.11, 36.98), (-102.29, 107.04)],
+        [(-128.9, 128.9), (-147.8, 147.8), (-120.3, 120.3)],
+    ),
+    Robot.from_degrees(
+        [0.7, 1.3, 0.9], [(-40, 10), (-20, 120), (30, 160)], [(-90, 60), (-60, 170), (0, 175)]
+    ),
+]
+
+
+def _bits(a: npt.NDArray[np.float64]) -> npt.NDArray[np.uint64]:
+    """The float64 bit patterns, NaN made one pattern (NaN's payload is not a value)."""
+    b = np.where(np.isnan(a), np.nan, a).view(np.uint64)
+    return np.asarray(b)
+
+
+def test_corner_family_with_joint_2_or_3_locked_is_the_generic_one_bit_for_bit() -> None:
+    # Issue 10: with joint 2 or 3 locked the corners of every member are computed
+    # in one pass (_CornerFamily), and their points straight from the closed form;
+    # configurations and points must be the generic family's to the last bit, at
+    # lock angles inside and past the range, for members of one kind or mixed.
+    rng = np.random.default_rng(10)
+    checked = 0
+    for robot in ROBOTS:
+        for locked in (2, 3):
+            ranges = robot.ranges_locked(locked)
+            faces = [(j, v) for j in JOINTS if j != locked for v in ranges[j - 1].ends()]
+            pairs = [
+                (a, b)
+                for k, a in enumerate(faces)
+                for b in faces[k + 1 :]
+                if not (6 - locked - a[0] == 1 and 6 - locked - b[0] == 1)
+            ]
+            family, signs = corner_family(robot.links, locked, pairs, ranges)
+            generic, generic_signs = _generic_corner_family(robot.links, locked, pairs, ranges)
+            assert isinstance(family, _CornerFamily) and signs == generic_signs
+            lim = ranges[locked - 1]
+            for n in (0, 1, 9, 400):
+                t = rng.uniform(lim.lower - 0.2, lim.lower + lim.span + 0.2, n)
+                for member in (rng.integers(0, len(signs), n), np.full(n, n % len(signs))):
+                    q = family(t, member)
+                    assert np.array_equal(_bits(q), _bits(generic(t, member)))
+                    points = family.points(t, member)
+                    assert np.array_equal(_bits(points), _bits(family.forward(q)))
+                    checked += int(np.isfinite(q).all(axis=1).sum())
+    assert checked > 1000  # most lock angles give corners: finite values are compared

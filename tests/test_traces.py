@@ -7,7 +7,13 @@ import numpy.typing as npt
 
 from ftws.names import JOINTS
 from ftws.robot import Robot
-from ftws.traces import _CornerFamily, _generic_corner_family, corner_family
+from ftws.traces import (
+    _CornerFamily,
+    _generic_corner_family,
+    _NullQ1Family,
+    corner_family,
+    null_q1_curves,
+)
 
 ROBOTS = [  # B = +-170 deg (symmetric), the Kinova-joint arm, and asymmetric limits
     Robot.from_degrees([1, 2, 1], [(-11, 11), (-100, 100), (-150, 150)], [(-170, 170)] * 3),
@@ -58,3 +64,32 @@ def test_corner_family_with_joint_2_or_3_locked_is_the_generic_one_bit_for_bit()
                     assert np.array_equal(_bits(points), _bits(family.forward(q)))
                     checked += int(np.isfinite(q).all(axis=1).sum())
     assert checked > 1000  # most lock angles give corners: finite values are compared
+
+
+def test_null_q1_family_points_are_its_forward_map_bit_for_bit() -> None:
+    # Issue 10: the nJ_i = 0, q1 = b1 family gives its points from its own table
+    # of l1 e(b1); they must be forward(family(t, member)) to the last bit, and
+    # every defined configuration must solve nJ_i = 0 (the closed form's check).
+    rng = np.random.default_rng(11)
+    defined = 0
+    for robot in ROBOTS:
+        l1, l2, l3 = robot.links
+        for i in (2, 3):
+            ranges = robot.ranges_locked(i)
+            curves = null_q1_curves(robot.links, i, ranges[0].ends(), ranges, "test")
+            family = next(c.func.family for end in curves for c in end)
+            assert isinstance(family, _NullQ1Family)
+            lim = ranges[i - 1]
+            t = rng.uniform(lim.lower, lim.lower + lim.span, 500)
+            member = rng.integers(0, 2 * len(ranges[0].ends()), 500)
+            q = family(t, member)
+            assert np.array_equal(_bits(family.points(t, member)), _bits(family.forward(q)))
+            ok = np.isfinite(q).all(axis=1)
+            q2, q3 = q[ok, 1], q[ok, 2]
+            if i == 2:  # nJ_2 = l2 sin q3 + l1 sin(q2 + q3)
+                residual = l2 * np.sin(q3) + l1 * np.sin(q2 + q3)
+            else:  # nJ_3 = l2 sin q2 + l3 sin(q2 + q3)
+                residual = l2 * np.sin(q2) + l3 * np.sin(q2 + q3)
+            assert np.abs(residual).max(initial=0.0) < 1e-12  # closed form: rounding only
+            defined += int(ok.sum())
+    assert defined > 500  # most parameters are defined: configurations are compared

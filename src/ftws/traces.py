@@ -519,28 +519,65 @@ def null_q1_curves(
     pinned joint lies in its range. Returns, per end, its curves (the branches
     in order).
     """
-    l1, l2, l3 = (float(v) for v in links)
-    other = 5 - i  # the joint pinned by nJ_i = 0: q3 for i = 2, q2 for i = 3
-    b1_m = np.repeat(np.array(ends, dtype=float), 2)
-    branch_m = np.tile(np.array([0.0, _PI]), len(ends))
-    olim = ranges[other - 1]
+    family = _NullQ1Family(links, i, ends, ranges[4 - i])
+    lim = ranges[i - 1]
+    runs = family_runs(family, [fam] * (2 * len(ends)), links, lim.lower, lim.lower + lim.span)
+    return [runs[2 * k] + runs[2 * k + 1] for k in range(len(ends))]
 
-    def family(t: Array, member: IntArray) -> Array:
-        branch = branch_m[member]
-        if i == 2:  # (l2 + l1 cos q2) sin q3 + l1 sin q2 cos q3 = 0
+
+class _NullQ1Family(KinematicFamily):
+    """``q1 = b1`` with ``nJ_i = 0`` in ``q_i``: member ``2 e + k`` is end ``e``, branch ``k``.
+
+    ``nJ_i = 0`` pins the other of (q2, q3) to ``atan2(...) + k pi``; a member
+    is defined where the pinned joint lies in its range ``olim``.
+    :meth:`points` is the forward map with ``l1 e(b1)`` of each member
+    computed once (the same floats as ``forward(family(t, member))``).
+    """
+
+    def __init__(self, links: Sequence[float], i: int, ends: Sequence[float], olim: JointLimits):
+        l1, l2, l3 = (float(v) for v in links)
+        self.lengths = (l1, l2, l3)
+        self.forward = functools.partial(forward_kinematics, self.lengths)
+        self.i, self.olim = i, olim
+        self.b1_m = np.repeat(np.array(ends, dtype=float), 2)
+        self.branch_m = np.tile(np.array([0.0, _PI]), len(ends))
+        self.c1x, self.c1y = l1 * np.cos(self.b1_m), l1 * np.sin(self.b1_m)
+
+    def _pinned(self, t: Array, member: IntArray) -> Array:
+        """The pinned joint of each member at ``t`` (NaN where it leaves its range)."""
+        l1, l2, l3 = self.lengths
+        branch = self.branch_m[member]
+        if self.i == 2:  # (l2 + l1 cos q2) sin q3 + l1 sin q2 cos q3 = 0
             pinned = np.arctan2(-l1 * np.sin(t), l2 + l1 * np.cos(t)) + branch
         else:  # (l2 + l3 cos q3) sin q2 + l3 sin q3 cos q2 = 0
             pinned = np.arctan2(-l3 * np.sin(t), l2 + l3 * np.cos(t)) + branch
-        ok = in_interval(pinned, olim.lower, olim.span)
+        ok = in_interval(pinned, self.olim.lower, self.olim.span)
+        out: Array = np.where(ok, pinned, np.nan)
+        return out
+
+    def __call__(self, t: Array, member: IntArray) -> Array:
+        """Configurations of members ``member[k]`` at ``q_i = t[k]``."""
         q = np.empty(np.shape(t) + (3,))
-        q[..., 0] = b1_m[member]
-        q[..., i - 1] = t
-        q[..., other - 1] = np.where(ok, pinned, np.nan)
+        q[..., 0] = self.b1_m[member]
+        q[..., self.i - 1] = t
+        q[..., 4 - self.i] = self._pinned(t, member)
         return q
 
-    lim = ranges[i - 1]
-    runs = family_runs(family, [fam] * len(b1_m), links, lim.lower, lim.lower + lim.span)
-    return [runs[2 * k] + runs[2 * k + 1] for k in range(len(ends))]
+    def points(self, t: Array, member: IntArray) -> Array:
+        """``forward(self(t, member))``, with ``l1 e(b1)`` from the members' table."""
+        l1, l2, l3 = self.lengths
+        pinned = self._pinned(t, member)
+        b1 = self.b1_m[member]
+        if self.i == 2:  # q = (b1, t, pinned)
+            a2 = b1 + t
+            a3 = a2 + pinned
+        else:  # q = (b1, pinned, t)
+            a2 = b1 + pinned
+            a3 = a2 + t
+        out = np.empty(np.shape(t) + (2,))
+        out[..., 0] = self.c1x[member] + l2 * np.cos(a2) + l3 * np.cos(a3)
+        out[..., 1] = self.c1y[member] + l2 * np.sin(a2) + l3 * np.sin(a3)
+        return out
 
 
 def family_runs(

@@ -19,6 +19,7 @@ curve computes alone: the batching changes how many calls, never the floats.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from typing import TypeVar
 
 import numpy as np
 import numpy.typing as npt
@@ -60,6 +61,7 @@ __all__ = [
 
 Array = npt.NDArray[np.float64]
 IntArray = npt.NDArray[np.intp]
+T = TypeVar("T", bound=np.generic)
 
 
 def batch_key(curve: ParamCurve) -> tuple[int, int]:
@@ -201,17 +203,30 @@ def sample_many(
         # Insert the bad chords' mid-points after their starts; the two halves
         # of each are the chords to test next.
         at = todo[bad] + 1
-        ts = np.insert(ts, at, mid[bad])
-        pts = np.insert(pts, at, pm[bad], axis=0)
-        owner = np.insert(owner, at, own[bad])
-        count += np.bincount(own[bad], minlength=n)
         new = at + np.arange(len(at))  # positions of the inserted points
+        # np.insert of each array at ``at`` (increasing), with one mask for the three.
+        old = np.ones(len(ts) + len(at), dtype=bool)
+        old[new] = False
+        ts = _inserted(ts, old, new, mid[bad])
+        pts = _inserted(pts, old, new, pm[bad])
+        owner = _inserted(owner, old, new, own[bad])
+        count += np.bincount(own[bad], minlength=n)
         todo = np.concatenate([new - 1, new])
         todo.sort()
     cuts = np.searchsorted(owner, np.arange(n + 1))
     out = [(ts[cuts[k] : cuts[k + 1]], pts[cuts[k] : cuts[k + 1]]) for k in range(n)]
     seen = (np.concatenate(seen_t), np.concatenate(seen_p), np.concatenate(seen_o))
     return out, seen
+
+
+def _inserted(
+    a: npt.NDArray[T], old: npt.NDArray[np.bool_], new: IntArray, values: npt.NDArray[T]
+) -> npt.NDArray[T]:
+    """``a`` with ``values`` at positions ``new`` of the result and ``a`` where ``old`` (rows)."""
+    out = np.empty((len(old),) + a.shape[1:], dtype=a.dtype)
+    out[old] = a
+    out[new] = values
+    return out
 
 
 def prefetch_coarse(curves: Sequence[ParamCurve], max_error: float) -> None:

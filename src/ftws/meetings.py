@@ -702,6 +702,7 @@ def _roots_and_minima(
     mlo, mhi = lo_min.astype(float).copy(), hi_min.astype(float).copy()
     frac = np.arange(1, SECTIONS + 1) / (SECTIONS + 1)
     rows = np.arange(n_m)
+    idx_sections = np.repeat(idx_min, SECTIONS)  # the minimum each section point belongs to
     for step in range(max(ROOT_ITERS, TOUCH_SEARCH_ITERS)):
         # Each part stops once it is done: the roots when every bracket is frozen
         # (or after ROOT_ITERS), the minima after TOUCH_SEARCH_ITERS (the state of
@@ -727,8 +728,11 @@ def _roots_and_minima(
         if minimise:
             xs = mlo[:, None] + frac[None, :] * (mhi - mlo)[:, None]
             parts_t.append(xs.ravel())
-            parts_i.append(np.repeat(idx_min, SECTIONS))
-        gall = g(np.concatenate(parts_t), np.concatenate(parts_i))
+            parts_i.append(idx_sections)
+        if len(parts_t) == 1:
+            gall = g(parts_t[0], parts_i[0])
+        else:
+            gall = g(np.concatenate(parts_t), np.concatenate(parts_i))
         if rooting:
             gt = glo.copy()
             gt[live_at] = gall[:n_live]

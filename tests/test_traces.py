@@ -25,6 +25,10 @@ ROBOTS = [  # B = +-170 deg (symmetric), the Kinova-joint arm, and asymmetric li
     Robot.from_degrees(
         [0.7, 1.3, 0.9], [(-40, 10), (-20, 120), (30, 160)], [(-90, 60), (-60, 170), (0, 175)]
     ),
+    # joint 3 free: with joint 2 locked only faces of joint 1, whose free joint 3 has no range
+    Robot.from_degrees(
+        [1.1, 0.8, 0.6], [(-30, 40), (-90, 60), (-120, 100)], [(-150, 120), (-170, 170), None]
+    ),
 ]
 
 

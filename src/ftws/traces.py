@@ -207,9 +207,10 @@ class _CornerFamily(KinematicFamily):
             self.a2_m = va_m + vb_m  # q1 + q2 of the box corner
             self.c12x = self.c1xa + l2 * np.cos(self.a2_m)
             self.c12y = self.c1ya + l2 * np.sin(self.a2_m)
-        # The free joints' ranges: the first face's (ka), the second's per kind.
-        self.lim_a = ranges[self.ka - 1]
-        self.lim_same, self.lim_cross = ranges[self.ka - 1], ranges[0]
+        # The free joints' ranges as (lower, span), None where the joint turns
+        # freely: the first face's (ka), the second's per kind.
+        self.lim_a = _lower_span(ranges[self.ka - 1])
+        self.lim_same, self.lim_cross = self.lim_a, _lower_span(ranges[0])
 
     @classmethod
     def of(
@@ -237,7 +238,8 @@ class _CornerFamily(KinematicFamily):
         has_same, has_cross = self.kinds
         same = self.same_m[m]
         if has_same and has_cross:
-            has_same, has_cross = bool(same.any()), not bool(same.all())
+            n_same = int(np.count_nonzero(same))
+            has_same, has_cross = n_same > 0, n_same < len(same)
             has_same |= not has_cross  # no members at all: either kind's empty arrays
         mixed = has_same and has_cross
         va, vb = self.va_m[m], self.vb_m[m]
@@ -319,21 +321,18 @@ class _CornerFamily(KinematicFamily):
             qa = np.arctan2(py - cay, px - cax) - oa
             qb = np.arctan2(py - cby, px - cbx) - ob
             # in_interval of each, here where NaN and infinities stay quiet.
-            lim = self.lim_a
-            if lim.span < TWO_PI:
-                ok &= np.mod(qa - lim.lower, TWO_PI) <= lim.span
-            lim_s, lim_x = self.lim_same, self.lim_cross
+            lim_a, lim_s, lim_x = self.lim_a, self.lim_same, self.lim_cross
+            if lim_a is not None:
+                ok &= np.mod(qa - lim_a[0], TWO_PI) <= lim_a[1]
             if mixed:
-                in_s = _in_range(qb, lim_s)
-                in_x = _in_range(qb, lim_x)
-                if in_s is not None or in_x is not None:
-                    ok &= np.where(
-                        same, True if in_s is None else in_s, True if in_x is None else in_x
-                    )
+                if lim_s is not None or lim_x is not None:
+                    in_s = True if lim_s is None else np.mod(qb - lim_s[0], TWO_PI) <= lim_s[1]
+                    in_x = True if lim_x is None else np.mod(qb - lim_x[0], TWO_PI) <= lim_x[1]
+                    ok &= np.where(same, in_s, in_x)
             else:
-                inside = _in_range(qb, lim_s if has_same else lim_x)
-                if inside is not None:
-                    ok &= inside
+                lim = lim_s if has_same else lim_x
+                if lim is not None:
+                    ok &= np.mod(qb - lim[0], TWO_PI) <= lim[1]
         return qa, ok, (va, oa, cax, cay)
 
     def __call__(self, t: Array, member: IntArray) -> Array:
@@ -364,12 +363,9 @@ class _CornerFamily(KinematicFamily):
         return out
 
 
-def _in_range(angle: Array, lim: JointLimits) -> npt.NDArray[np.bool_] | None:
-    """in_interval of ``angle`` where NaN stays quiet; None for a joint that turns freely."""
-    if lim.span < TWO_PI:
-        inside: npt.NDArray[np.bool_] = np.mod(angle - lim.lower, TWO_PI) <= lim.span
-        return inside
-    return None
+def _lower_span(lim: JointLimits) -> tuple[float, float] | None:
+    """A range's ``(lower, span)`` for the in-range tests, None for a joint that turns freely."""
+    return (lim.lower, lim.span) if lim.span < TWO_PI else None
 
 
 class _Trig:
@@ -538,7 +534,7 @@ class _NullQ1Family(KinematicFamily):
         l1, l2, l3 = (float(v) for v in links)
         self.lengths = (l1, l2, l3)
         self.forward = functools.partial(forward_kinematics, self.lengths)
-        self.i, self.olim = i, olim
+        self.i, self.o_lower, self.o_span = i, olim.lower, olim.span
         self.b1_m = np.repeat(np.array(ends, dtype=float), 2)
         self.branch_m = np.tile(np.array([0.0, _PI]), len(ends))
         self.c1x, self.c1y = l1 * np.cos(self.b1_m), l1 * np.sin(self.b1_m)
@@ -551,7 +547,7 @@ class _NullQ1Family(KinematicFamily):
             pinned = np.arctan2(-l1 * np.sin(t), l2 + l1 * np.cos(t)) + branch
         else:  # (l2 + l3 cos q3) sin q2 + l3 sin q3 cos q2 = 0
             pinned = np.arctan2(-l3 * np.sin(t), l2 + l3 * np.cos(t)) + branch
-        ok = in_interval(pinned, self.olim.lower, self.olim.span)
+        ok = in_interval(pinned, self.o_lower, self.o_span)
         out: Array = np.where(ok, pinned, np.nan)
         return out
 

@@ -59,7 +59,7 @@ def test_corner_family_with_joint_2_or_3_locked_is_the_generic_one_bit_for_bit()
             generic, generic_signs = _generic_corner_family(robot.links, locked, pairs, ranges)
             assert isinstance(family, _CornerFamily) and signs == generic_signs
             lim = ranges[locked - 1]
-            for n in (0, 1, 9, 400):
+            for n in (0, 1, 9, 400, 2000):  # 2000: each kind apart (MIXED_SPLIT_SIZE)
                 t = rng.uniform(lim.lower - 0.2, lim.lower + lim.span + 0.2, n)
                 for member in (rng.integers(0, len(signs), n), np.full(n, n % len(signs))):
                     q = family(t, member)

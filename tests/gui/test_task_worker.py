@@ -44,10 +44,31 @@ def test_the_process_gives_what_the_check_gives_here(checker) -> None:
 
 
 def test_a_workspace_with_physical_limits_is_checked_too(checker) -> None:
-    # Its non-circular curves do not pickle: the process computes it again from the
-    # robot and the resolution, and gives what the check gives here.
+    # Its non-circular curves pickle (their families are classes since issue 10):
+    # it crosses the pipe itself and gives what the check gives here.
     ws = ftws.compute((1.0, 2.0, 1.0), [(-11, 11), (-100, 100), (-150, 150)], [(-170.0, 170.0)] * 3)
-    with pytest.raises((AttributeError, TypeError)):
+    assert pickle.loads(pickle.dumps(ws)).regions.keys() == ws.regions.keys()
+    for draft in (_path(), TaskDraft("points", np.array([[0.0, 2.1], [3.5, 0.0]]))):
+        request = TaskCheckRequest(ws, draft)
+        checker.submit(request)
+        assert checker.wait_idle(60.0) and not checker.errors
+        view, here = checker.views[-1], check_draft(request)
+        assert view.request is request and view.summary == here.summary
+        assert view.readout == here.readout
+
+
+def test_a_workspace_that_does_not_pickle_is_computed_again(checker, monkeypatch) -> None:
+    # A workspace that does not pickle (curves holding local functions: the engine's
+    # before issue 10) crosses as its robot and resolution; the process computes it
+    # again and gives what the check gives here. Refused here by the class itself:
+    # the spawned process, which unpickles the inputs, is not patched.
+    ws = ftws.compute((1.0, 2.0, 1.0), [(-11, 11), (-100, 100), (-150, 150)], [(-170.0, 170.0)] * 3)
+
+    def refuse(self: object, protocol: int) -> object:
+        raise TypeError("this workspace does not pickle")
+
+    monkeypatch.setattr(type(ws), "__reduce_ex__", refuse)
+    with pytest.raises(TypeError):
         pickle.dumps(ws)
     for draft in (_path(), TaskDraft("points", np.array([[0.0, 2.1], [3.5, 0.0]]))):
         request = TaskCheckRequest(ws, draft)

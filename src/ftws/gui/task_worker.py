@@ -12,9 +12,8 @@ the newest is checked next.
 
 The request's workspace crosses the pipe (a pickled
 :class:`ftws.Workspace` holds its regions: about 26 kB and 0.5 ms for Fig. 1);
-a workspace that does not pickle (with physical limits, the engine's
-non-circular curves hold local functions) crosses as its robot and
-resolution instead, and the process computes it again (:class:`_Recompute`;
+a workspace that does not pickle (one whose curves hold local functions)
+crosses as its robot and resolution instead, and the process computes it again (:class:`_Recompute`;
 its own region cache makes a repeated design cheap). A draft crosses only
 when it changed. A report (:class:`ftws.TaskReport`)
 does not cross, so views from the process carry its plain-data summary.

@@ -50,6 +50,28 @@ Face = tuple[int, float]
 _PI = np.pi
 
 
+class _Remade:
+    """A family function that pickles as the call that made it (the closure itself does not).
+
+    A workspace crosses to and from processes pickled (the GUI's frame lane,
+    the task check); its corner traces then evaluate the same closure, made
+    again from the same arguments on the other side.
+    """
+
+    __slots__ = ("_args", "_func", "_make")
+
+    def __init__(self, make: Callable[..., FamilyFunction], args: tuple[object, ...]) -> None:
+        self._make = make
+        self._args = args
+        self._func = make(*args)
+
+    def __call__(self, t: Array, member: IntArray) -> Array:
+        return self._func(t, member)
+
+    def __reduce__(self) -> tuple[object, ...]:
+        return (_Remade, (self._make, self._args))
+
+
 def corner_family(
     links: Sequence[float],
     locked: int,
@@ -70,8 +92,25 @@ def corner_family(
 
     Returns ``family(theta, member)`` and the sign of each member: the members
     are the pairs in order, the two signs of a same-joint pair one after the
-    other.
+    other. The family pickles (it is made again from these arguments).
     """
+    args = (tuple(float(v) for v in links), locked, tuple(pairs), tuple(ranges))
+    family = _Remade(_corner_function, args)
+    return family, _corner_signs(pairs)
+
+
+def _corner_signs(pairs: Sequence[tuple[Face, Face]]) -> list[float]:
+    """The sign of each member of :func:`corner_family`: +1 and -1 per same-joint pair, else 0."""
+    return [sign for (ja, _), (jb, _) in pairs for sign in ((1.0, -1.0) if ja == jb else (0.0,))]
+
+
+def _corner_function(
+    links: Sequence[float],
+    locked: int,
+    pairs: Sequence[tuple[Face, Face]],
+    ranges: Sequence[JointLimits],
+) -> FamilyFunction:
+    """:func:`corner_family`'s family function (a closure over its member tables)."""
     l1, l2, l3 = (float(v) for v in links)
     scale = l1 + l2 + l3
     rows: list[tuple[int, float, int, float, float]] = []
@@ -144,7 +183,7 @@ def corner_family(
                 q[at] = corners(t[at], member[at], ja, jb)
         return q
 
-    return family, [float(v) for v in sign_m]
+    return family
 
 
 class _Trig:
@@ -294,6 +333,18 @@ def null_q1_curves(
     pinned joint lies in its range. Returns, per end, its curves (the branches
     in order).
     """
+    args = (tuple(float(v) for v in links), i, tuple(float(b) for b in ends), tuple(ranges))
+    family = _Remade(_null_q1_function, args)
+    lim = ranges[i - 1]
+    n_members = 2 * len(ends)
+    runs = family_runs(family, [fam] * n_members, links, lim.lower, lim.lower + lim.span)
+    return [runs[2 * k] + runs[2 * k + 1] for k in range(len(ends))]
+
+
+def _null_q1_function(
+    links: Sequence[float], i: int, ends: Sequence[float], ranges: Sequence[JointLimits]
+) -> FamilyFunction:
+    """:func:`null_q1_curves`'s family function (a closure over its members' ends and branches)."""
     l1, l2, l3 = (float(v) for v in links)
     other = 5 - i  # the joint pinned by nJ_i = 0: q3 for i = 2, q2 for i = 3
     b1_m = np.repeat(np.array(ends, dtype=float), 2)
@@ -313,9 +364,7 @@ def null_q1_curves(
         q[..., other - 1] = np.where(ok, pinned, np.nan)
         return q
 
-    lim = ranges[i - 1]
-    runs = family_runs(family, [fam] * len(b1_m), links, lim.lower, lim.lower + lim.span)
-    return [runs[2 * k] + runs[2 * k + 1] for k in range(len(ends))]
+    return family
 
 
 def family_runs(

@@ -24,7 +24,14 @@ from .layers import Layer, LayerCache
 from .texts import readout_markdown, tolerance_readout
 from .tolerance_map import ToleranceLayer
 
-__all__ = ["CANDIDATE_REGIONS", "Frame", "UpdateRequest", "arm_points", "build_frame"]
+__all__ = [
+    "CANDIDATE_REGIONS",
+    "Frame",
+    "UpdateRequest",
+    "arm_points",
+    "build_frame",
+    "frame_from_workspace",
+]
 
 #: The regions whose candidate boundary arcs the candidates layer shows (WF has
 #: none of its own: its boundary is made of theirs).
@@ -149,11 +156,45 @@ def build_frame(request: UpdateRequest, cache: LayerCache | None = None) -> Fram
     (4, True)
     """
     t0 = time.perf_counter()
+    ws = compute_design(request.design)
+    return frame_from_workspace(request, ws, cache, started=t0, engine_s=time.perf_counter() - t0)
+
+
+def frame_from_workspace(
+    request: UpdateRequest,
+    ws: Workspace,
+    cache: LayerCache | None = None,
+    *,
+    started: float | None = None,
+    engine_s: float = 0.0,
+) -> Frame:
+    """Convert the computed workspace of ``request`` into its frame (``build_frame`` after compute).
+
+    Parameters
+    ----------
+    request : UpdateRequest
+    ws : Workspace
+        The workspace of ``request.design`` (computed here or in another process).
+    cache : LayerCache, optional
+        As :func:`build_frame`'s.
+    started : float, optional
+        ``time.perf_counter()`` when the computation began (the frame's
+        ``compute_s`` counts from it); now by default.
+    engine_s : float
+        Seconds the engine took (the frame's ``engine_s``).
+
+    Examples
+    --------
+    >>> design = Design.from_values([1, 2, 1], [(-11, 11), (-100, 100), (-150, 150)])
+    >>> ws = compute_design(design)
+    >>> frame = frame_from_workspace(UpdateRequest(design), ws, engine_s=0.01)
+    >>> frame.workspace is ws, frame.engine_s, frame.layers["WF"].faces.shape[1]
+    (True, 0.01, 3)
+    """
+    t0 = time.perf_counter() if started is None else started
     if cache is None:
         cache = LayerCache()
     design = request.design
-    ws = compute_design(design)
-    t1 = time.perf_counter()
     layers = {name: cache.layer(ws, name) for name in REGION_NAMES}
     if request.candidates:
         candidates = cache.candidates(ws, CANDIDATE_REGIONS)
@@ -176,7 +217,7 @@ def build_frame(request: UpdateRequest, cache: LayerCache | None = None) -> Fram
         arm=arm,
         readout=readout_markdown(ws),
         compute_s=time.perf_counter() - t0,
-        engine_s=t1 - t0,
+        engine_s=engine_s,
         tolerance=tolerance,
         tolerance_readout=tolerance_text,
         tolerance_s=tolerance_s,

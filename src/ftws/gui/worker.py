@@ -1,7 +1,11 @@
 """The coalescing "latest wins" worker behind every GUI computation, with its timings.
 
-GUI callbacks only store the newest request and return; one thread per worker
+GUI callbacks only store the newest request and return; a thread per worker
 computes the newest request, drops the stale ones and publishes the result.
+A worker may have more lanes (e.g. :class:`ftws.gui.frame_process.FrameProcess`,
+a computation in a process of its own): a lane takes the newest request only
+while every lane before it is busy, and the results are published in the order
+of their requests, a result older than one already shown being dropped.
 :class:`WorkerStats` holds what the benchmark and the status line report.
 """
 
@@ -51,6 +55,9 @@ class WorkerStats:
         Requests actually computed (the others were superseded and dropped).
     errors : int
         Computations that raised (their message went to ``on_error``).
+    superseded : int
+        Computations finished after a newer request's result was published (on
+        another lane): neither published nor reported.
     latency_s : list of float
         Per published update: from the arrival of the *oldest* event it answers
         (a dropped event is answered by the next computation) to the end of
@@ -67,6 +74,7 @@ class WorkerStats:
     events: int = 0
     computations: int = 0
     errors: int = 0
+    superseded: int = 0
     latency_s: list[float] = field(default_factory=list)
     newest_latency_s: list[float] = field(default_factory=list)
     compute_s: list[float] = field(default_factory=list)
@@ -100,34 +108,46 @@ Res = TypeVar("Res")
 
 
 class LatestWorker(Generic[Req, Res]):
-    """One thread that always computes the newest request and drops stale ones.
+    """Threads that always compute the newest request and drop stale ones.
 
-    :meth:`submit` only stores the request and wakes the thread (a condition
+    :meth:`submit` only stores the request and wakes a thread (a condition
     variable, no polling), so GUI callbacks return at once. While a
     computation runs, newer submissions overwrite each other in a single slot:
     after it finishes, only the newest is computed, and nothing queues behind
     a fast drag. Every result is published (the newest completed state is
     shown while dragging). Exceptions in ``compute`` or ``publish`` never end
-    the thread: their message goes to ``on_error``.
+    a thread: their message goes to ``on_error``.
+
+    With ``lanes``, each extra lane (its own ``compute``) has a thread too and
+    takes the newest request only while every lane before it is computing: a
+    request then starts at once instead of waiting for the one in progress.
+    ``publish`` is never called for two results at once, and results are
+    published in the order of their requests: a result finished after a newer
+    one was published is dropped (counted in ``superseded``).
 
     Parameters
     ----------
     compute : callable
-        ``request -> result``, run on the worker thread.
+        ``request -> result``, run on the first lane's thread.
     publish : callable
-        ``result -> None``, run on the worker thread after ``compute``.
+        ``result -> None``, run on the thread that computed the result.
     on_error : callable
-        ``(request, message) -> None`` when ``compute`` or ``publish`` raised.
+        ``(request, message) -> None`` when ``compute`` or ``publish`` raised
+        (not for a computation already superseded).
     on_busy : callable, optional
-        ``bool -> None``: ``True`` once a computation has run ``busy_delay_s``,
-        ``False`` when that computation ends. One long-lived watchdog thread
-        times it, so a computation starts no thread of its own.
+        ``bool -> None``: ``True`` once the newest computation has run
+        ``busy_delay_s``, ``False`` when that computation ends. One long-lived
+        watchdog thread times it, so a computation starts no thread of its own.
     busy_delay_s : float
         See ``on_busy``; default :data:`BUSY_DELAY_S`.
     name : str
-        Name of the thread.
+        Name of the threads.
     max_samples : int
         Timings kept per list in :attr:`stats` (the newest ones).
+    lanes : sequence of callable
+        More ``request -> result`` computations, each on a thread of its own, in
+        the order they are tried. A lane with a ``ready()`` method is passed over
+        while it returns ``False`` (e.g. its process is still starting).
 
     Examples
     --------
@@ -149,8 +169,9 @@ class LatestWorker(Generic[Req, Res]):
         busy_delay_s: float = BUSY_DELAY_S,
         name: str = "ftws-gui-worker",
         max_samples: int = _MAX_SAMPLES,
+        lanes: Sequence[Callable[[Req], Res]] = (),
     ) -> None:
-        self._compute = compute
+        self._computes: tuple[Callable[[Req], Res], ...] = (compute, *lanes)
         self._publish = publish
         self._on_error = on_error
         self._on_busy = on_busy
@@ -161,28 +182,43 @@ class LatestWorker(Generic[Req, Res]):
         self._has_pending = False
         self._first_arrival = 0.0
         self._last_arrival = 0.0
-        self._running = False
+        self._lane_busy = [False] * len(self._computes)
         self._closed = False
         self._stats = WorkerStats()
         # The newest latencies (those of _stats.latency_s) in a ring, for a
         # per-frame latency_summary without turning a long list into an array.
         self._ring = np.empty(max_samples, dtype=float)
         self._ring_count = 0  # latencies written since the last reset
-        # The computation in progress (numbered from 1; 0 when idle) and when it
-        # started, for the busy watchdog; _busy_job is the one showing "busy".
+        # Computations are numbered from 1 in the order they start (the order of
+        # their requests). _unanswered: the first event arrival of each one whose
+        # events no published result answers yet; _shown: the newest published.
         self._job = 0
+        self._unanswered: dict[int, float] = {}
+        self._shown = 0
+        self._publish_lock = threading.Lock()
+        # The newest computation (0 when it ended) and when it started, for the
+        # busy watchdog; _busy_job is the one showing "busy".
         self._active_job = 0
         self._job_start = 0.0
         self._busy_lock = threading.Lock()
         self._busy_job = 0
-        self._thread = threading.Thread(target=self._run, name=name, daemon=True)
+        self._threads = [
+            threading.Thread(
+                target=self._run,
+                args=(lane,),
+                name=name if lane == 0 else f"{name}-{lane}",
+                daemon=True,
+            )
+            for lane in range(len(self._computes))
+        ]
         self._watchdog: threading.Thread | None = None
         if on_busy is not None:
             self._watchdog = threading.Thread(
                 target=self._watch_busy, name=f"{name}-busy", daemon=True
             )
             self._watchdog.start()
-        self._thread.start()
+        for thread in self._threads:
+            thread.start()
 
     def submit(self, request: Req, arrival: float | None = None) -> None:
         """Make ``request`` the newest one (thread-safe, returns at once).
@@ -209,8 +245,13 @@ class LatestWorker(Generic[Req, Res]):
         """Block until nothing is pending or running; ``False`` on timeout."""
         with self._cond:
             return self._cond.wait_for(
-                lambda: not self._has_pending and not self._running, timeout=timeout
+                lambda: not self._has_pending and not any(self._lane_busy), timeout=timeout
             )
+
+    @property
+    def lanes(self) -> int:
+        """How many lanes compute requests (1 without ``lanes``)."""
+        return len(self._computes)
 
     @property
     def stats(self) -> WorkerStats:
@@ -221,6 +262,7 @@ class LatestWorker(Generic[Req, Res]):
                 events=s.events,
                 computations=s.computations,
                 errors=s.errors,
+                superseded=s.superseded,
                 latency_s=list(s.latency_s),
                 newest_latency_s=list(s.newest_latency_s),
                 compute_s=list(s.compute_s),
@@ -246,18 +288,25 @@ class LatestWorker(Generic[Req, Res]):
             self._ring_count = 0
 
     def close(self, timeout: float = 5.0) -> None:
-        """Stop the thread after the computation in progress, if any."""
+        """Stop the threads after the computations in progress, if any."""
         with self._cond:
             self._closed = True
             self._cond.notify_all()
-        for thread in (self._thread, self._watchdog):
+        for thread in (*self._threads, self._watchdog):
             if thread is not None and threading.current_thread() is not thread:
                 thread.join(timeout)
 
-    def _run(self) -> None:
+    def _may_take(self, lane: int) -> bool:
+        """Whether ``lane`` takes the pending request now (under ``_cond``)."""
+        if not self._has_pending or not all(self._lane_busy[:lane]):
+            return False
+        ready = getattr(self._computes[lane], "ready", None)
+        return ready is None or bool(ready())
+
+    def _run(self, lane: int) -> None:
         while True:
             with self._cond:
-                self._cond.wait_for(lambda: self._has_pending or self._closed)
+                self._cond.wait_for(lambda: self._closed or self._may_take(lane))
                 if self._closed:
                     self._cond.notify_all()
                     return
@@ -265,57 +314,78 @@ class LatestWorker(Generic[Req, Res]):
                 first, last = self._first_arrival, self._last_arrival
                 self._pending = None
                 self._has_pending = False
-                self._running = True
+                self._lane_busy[lane] = True
                 self._job += 1
                 job = self._active_job = self._job
+                self._unanswered[job] = first
                 self._job_start = time.perf_counter()
-                if self._watchdog is not None:
-                    self._cond.notify_all()
-            self._process(request, first, last, job)
+                # Wakes the watchdog, and the next lane (this one is busy now).
+                self._cond.notify_all()
+            self._process(lane, request, last, job)
             with self._cond:
-                self._running = False
+                self._lane_busy[lane] = False
                 self._cond.notify_all()
 
-    def _process(self, request: Req, first: float, last: float, job: int) -> None:
+    def _process(self, lane: int, request: Req, last: float, job: int) -> None:
         t0 = time.perf_counter()
-        failed = False
+        failed = stale = False
         try:
-            result = self._compute(request)
+            result = self._computes[lane](request)
         except Exception as err:  # noqa: BLE001 - any engine error must reach the status line
             failed = True
             t1 = time.perf_counter()
-            self._report(request, err)
+            with self._cond:
+                stale = job < self._shown
+            if not stale:
+                self._report(request, err)
         else:
             t1 = time.perf_counter()
-            try:
-                self._publish(result)
-            except Exception as err:  # noqa: BLE001
-                failed = True
-                self._report(request, err)
+            with self._publish_lock:
+                with self._cond:
+                    stale = job < self._shown
+                if not stale:
+                    try:
+                        self._publish(result)
+                    except Exception as err:  # noqa: BLE001
+                        failed = True
+                        self._report(request, err)
+                    with self._cond:
+                        self._shown = max(self._shown, job)
         t2 = time.perf_counter()
-        with self._busy_lock:
-            with self._cond:
-                self._active_job = 0
-            if self._busy_job == job:
-                self._busy_job = 0
-                assert self._on_busy is not None
-                self._safe_call(self._on_busy, False)
+        self._end_busy(job)
         with self._cond:
             s = self._stats
             s.computations += 1
             s.compute_s.append(t1 - t0)
             s.publish_s.append(t2 - t1)
-            if failed:
+            if stale:
+                s.superseded += 1
+            elif failed:
                 s.errors += 1
-            else:
-                s.latency_s.append(t2 - first)
+            # The events this result answers: its own and those of every earlier
+            # computation not answered yet (superseded ones answer none).
+            answered = [j for j in self._unanswered if j <= job]
+            oldest = min([self._unanswered.pop(j) for j in answered], default=t2)
+            if answered and not failed and not stale:
+                s.latency_s.append(t2 - oldest)
                 s.newest_latency_s.append(t2 - last)
                 if len(self._ring):
-                    self._ring[self._ring_count % len(self._ring)] = t2 - first
+                    self._ring[self._ring_count % len(self._ring)] = t2 - oldest
                     self._ring_count += 1
             for samples in (s.compute_s, s.publish_s, s.latency_s, s.newest_latency_s):
                 if len(samples) > self._max_samples:
                     del samples[: len(samples) - self._max_samples]
+
+    def _end_busy(self, job: int) -> None:
+        """``job`` ended: it is no longer the newest computation; hide its "busy"."""
+        with self._busy_lock:
+            with self._cond:
+                if self._active_job == job:
+                    self._active_job = 0
+            if self._busy_job == job:
+                self._busy_job = 0
+                assert self._on_busy is not None
+                self._safe_call(self._on_busy, False)
 
     def _watch_busy(self) -> None:
         """Show "busy" for a computation still running ``busy_delay_s`` after its start."""

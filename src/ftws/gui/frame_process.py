@@ -1,0 +1,130 @@
+"""A second lane of frames: the engine in a process of its own.
+
+With physical limits a frame spends 20-90 ms in :func:`ftws.compute`, and the
+session's worker (:class:`~ftws.gui.worker.LatestWorker`) computes one request
+at a time: while a slider is dragged, an event waits for the computation in
+progress and then for its own, about twice the compute time. A
+:class:`FrameProcess` is a second lane of that worker: while the first lane
+computes, the newest request is computed at once in a spawned process (the
+second core), so an event waits at most about half a computation more.
+
+The request's design crosses the pipe; the computed :class:`ftws.Workspace`
+comes back pickled (about 30-60 kB, 1 ms) and is converted for drawing on the
+lane's thread with the session's :class:`~ftws.gui.layers.LayerCache`. The
+process's own region cache serves regions a drag does not change. Both lanes
+run the same engine on the same design: a frame is the same whichever lane
+computed it. A workspace that does not pickle, or a process that died, is
+computed on the lane's thread instead (the process starts again for the
+next request).
+"""
+
+from __future__ import annotations
+
+import pickle
+import time
+import traceback
+from typing import Any
+
+from .child import ChildDied, ChildProcess
+from .design import compute_design
+from .frame import Frame, UpdateRequest, frame_from_workspace
+from .layers import LayerCache
+
+__all__ = ["FrameProcess", "frame_body"]
+
+
+def frame_body(conn: Any) -> None:
+    """Body of the frame process: a :class:`~ftws.gui.design.Design` in, its workspace out.
+
+    Replies ``("workspace", ws, engine_s)``, ``("error", message)`` for a
+    design the engine rejects (or an unexpected error, its traceback printed
+    here), or ``("local", engine_s)`` for a workspace that does not pickle.
+    """
+    while True:
+        try:
+            design = conn.recv()
+        except (EOFError, OSError):
+            return
+        if design is None:
+            return
+        t0 = time.perf_counter()
+        try:
+            ws = compute_design(design)
+        except ValueError as exc:
+            conn.send(("error", str(exc)))
+            continue
+        except Exception as exc:  # noqa: BLE001 - reported to the GUI, not lost in a child
+            traceback.print_exc()
+            conn.send(("error", f"{type(exc).__name__}: {exc}"))
+            continue
+        engine_s = time.perf_counter() - t0
+        try:
+            conn.send(("workspace", ws, engine_s))
+        except (pickle.PicklingError, AttributeError, TypeError):
+            # Pickling failed before anything was written.
+            conn.send(("local", engine_s))
+
+
+class FrameProcess:
+    """Compute frames in a spawned process: a lane for the session's worker.
+
+    Parameters
+    ----------
+    cache : LayerCache, optional
+        The session's drawing-data cache (shared with its first lane).
+    start : bool
+        Start the process now, in the background (default); otherwise with the
+        first frame.
+
+    Examples
+    --------
+    >>> from ftws.gui import Design, UpdateRequest, build_frame
+    >>> lane = FrameProcess()
+    >>> design = Design.from_values([1, 2, 1], [(-11, 11), (-100, 100), (-150, 150)])
+    >>> frame = lane(UpdateRequest(design))
+    >>> frame.workspace.area("WF") == build_frame(UpdateRequest(design)).workspace.area("WF")
+    True
+    >>> lane.local_frames
+    0
+    >>> lane.close()
+    """
+
+    def __init__(self, cache: LayerCache | None = None, *, start: bool = True) -> None:
+        self.cache = LayerCache() if cache is None else cache
+        self._child = ChildProcess(frame_body, "ftws-frames")
+        #: Frames computed on the calling thread instead (workspace did not pickle, or
+        #: the process died).
+        self.local_frames = 0
+        if start:
+            self._child.start_soon()
+
+    def ready(self) -> bool:
+        """Whether the process is up and idle (the worker passes over this lane otherwise)."""
+        return self._child.ready()
+
+    def __call__(self, request: UpdateRequest) -> Frame:
+        """Compute ``request``'s frame: the workspace in the process, the layers here.
+
+        Raises
+        ------
+        ValueError
+            For a design the engine rejects (its message).
+        """
+        t0 = time.perf_counter()
+        try:
+            kind, *payload = self._child.call(request.design)
+        except ChildDied:
+            kind, payload = "local", []
+        if kind == "error":
+            raise ValueError(str(payload[0]))
+        if kind == "workspace":
+            ws, engine_s = payload
+        else:
+            self.local_frames += 1
+            ws = compute_design(request.design)
+            engine_s = time.perf_counter() - t0
+        return frame_from_workspace(request, ws, self.cache, started=t0, engine_s=engine_s)
+
+    def close(self) -> None:
+        """End the process (a frame in progress is computed here instead)."""
+        self._child.close()

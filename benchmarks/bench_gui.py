@@ -28,10 +28,13 @@ on first (the worker then also builds the map of every frame: its cells, meshes
 and readout), to compare the latency with and without it. The load average is printed with each run:
 other processes on the machine lengthen every figure. The fill meshes use
 ``mapbox-earcut`` (about 3 ms less per A3 update than constrained Delaunay).
+``--frame-processes N`` gives the session the frame processes ``ftws-gui``
+gives each tab (default: as ``ftws-gui`` here, 1 on a machine with two cores);
+``--frame-processes 0`` computes every frame on the worker's thread, for comparison.
 
 Run: ``.venv/bin/python benchmarks/bench_gui.py [--drag a3|link|both] [--rate 50]
 [--seconds 10] [--map] [--task points|path|area|FILE [--task-size 20]]
-[--stub | --stub-only] [--physical]``
+[--stub | --stub-only] [--physical] [--frame-processes N]``
 """
 
 from __future__ import annotations
@@ -45,6 +48,7 @@ from pathlib import Path
 import numpy as np
 
 from ftws import gui as gs
+from ftws.gui.frame_process import DEFAULT_FRAME_PROCESSES
 
 # The app starts with the candidate arcs hidden, and then skips converting them.
 _HIDDEN = {"candidates": False}
@@ -138,6 +142,7 @@ def bench_viser(
     label: str,
     tolerance: bool,
     task: tuple[str, bytes] | None = None,
+    frame_processes: int = 0,
 ) -> gs.WorkerStats:
     import viser
 
@@ -156,11 +161,12 @@ def bench_viser(
     top = _a3_top(design)
     base = design.links[1]
     TimedSession.frames = []
-    session = TimedSession(server, design)
+    session = TimedSession(server, design, frame_processes=frame_processes)
     try:
         assert session.worker.wait_idle(30.0)
         if tolerance:
             session.show_tolerance_map(True)
+        _wait_lanes(session)
         for frac in (14 / 15, 0.8, 2 / 3, 1.0):  # warm up (imports, caches)
             session.set_artificial(3, (-frac * top, frac * top))
             session.worker.wait_idle(30.0)
@@ -198,11 +204,22 @@ def bench_viser(
         final = session.frame.design if session.frame is not None else None
         assert final == _expected_final(design, drag, values, rate), final
         layer = " with the tolerance map" if tolerance else ""
+        lanes = (
+            f", {frame_processes} frame process{'es' if frame_processes > 1 else ''}"
+            if frame_processes
+            else ", no frame process"
+        )
         print(
-            f"viser server (no browser), {label}, {drag} drag{layer}, "
+            f"viser server (no browser), {label}, {drag} drag{layer}{lanes}, "
             f"{len(values)} ticks at {rate:g}/s:"
         )
         _report(stats, settle, late, load, cpu, session.frames)
+        if frame_processes:
+            print(
+                f"  results superseded on another lane {stats.superseded}; frames computed on "
+                f"a lane's thread instead of its process "
+                f"{sum(lane.local_frames for lane in session._frame_lanes)}"
+            )
         n = max(1, stats.computations)
         print(
             f"  scene nodes written per update {(session.nodes_written - nodes0) / n:.1f}; "
@@ -215,6 +232,16 @@ def bench_viser(
     finally:
         session.close()
         server.stop()
+
+
+def _wait_lanes(session: object, timeout: float = 60.0) -> None:
+    """Wait until the session's frame processes have started (they start in the background)."""
+    lanes = session._frame_lanes  # type: ignore[attr-defined]
+    end = time.perf_counter() + timeout
+    while not all(lane.ready() for lane in lanes):
+        if time.perf_counter() > end:
+            raise RuntimeError("the frame processes did not start")
+        time.sleep(0.05)
 
 
 def bench_stub(
@@ -358,13 +385,23 @@ def main() -> None:
         action="store_true",
         help="drag the Kinova-joint arm and the paper robot with B = +-170 instead of Fig. 1",
     )
+    parser.add_argument(
+        "--frame-processes",
+        type=int,
+        default=DEFAULT_FRAME_PROCESSES,
+        metavar="N",
+        help="frame processes of the session, as ftws-gui's option (default: %(default)s, "
+        "what ftws-gui uses here; 0 to compare with the worker thread alone)",
+    )
     args = parser.parse_args()
     drag = "both" if args.links else args.drag
     task = None if args.task is None else _task_file(args.task, args.task_size)
     designs = PHYSICAL_DESIGNS if args.physical else {"paper Fig. 1": gs.PRESETS["Fig. 1"]}
     for label, design in designs.items():
         if not args.stub_only:
-            bench_viser(args.rate, args.seconds, drag, design, label, args.map, task)
+            bench_viser(
+                args.rate, args.seconds, drag, design, label, args.map, task, args.frame_processes
+            )
         if args.stub or args.stub_only:
             bench_stub(args.rate, args.seconds, drag, design, label, args.map)
 

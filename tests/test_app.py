@@ -279,3 +279,53 @@ def test_export_geojson_sends_every_region_and_cell(session) -> None:
     assert areas["S{1,2,3}"] == pytest.approx(ws.area("WF"), rel=1e-12)
     expected = collection["properties"]["expected_area"]
     assert expected == pytest.approx(ws.expected_area((0.3, 0.2, 0.1)), rel=1e-12)
+
+
+def test_a_session_with_a_frame_process_shows_what_the_worker_thread_computes() -> None:
+    import viser
+
+    from ftws.app import Session
+
+    design = gs.Design.from_values(
+        (1.0, 2.0, 1.0), [(-11, 11), (-100, 100), (-150, 150)], [(-170, 170)] * 3
+    )
+    server = viser.ViserServer(host="127.0.0.1", port=_free_port(), verbose=False)
+    session = Session(server, design, frame_processes=1)
+    try:
+        (lane,) = session._frame_lanes
+        assert session.worker.lanes == 2
+        deadline = time.monotonic() + 60.0
+        while not lane.ready() and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert lane.ready() and session.worker.wait_idle(30.0)
+        for half in (140.0, 120.0, 100.0, 80.0):  # a drag faster than a frame
+            session.set_artificial(3, (-half, half))
+        assert session.worker.wait_idle(60.0)
+        assert lane.frames >= 1 and lane.local_frames == 0  # the second lane was used
+        frame = session.frame
+        assert frame is not None and frame.design.artificial[2] == (-80.0, 80.0)
+        here = gs.build_frame(gs.UpdateRequest(frame.design))
+        for name in frame.layers:
+            assert frame.workspace.area(name) == here.workspace.area(name)
+            np.testing.assert_array_equal(frame.layers[name].faces, here.layers[name].faces)
+        assert session.stats.errors == 0
+    finally:
+        session.close()
+        server.stop()
+    assert not lane._child.running
+
+
+def test_frame_processes_must_not_be_negative() -> None:
+    from ftws.app import Session
+
+    with pytest.raises(ValueError, match="frame_processes must be >= 0, got -1"):
+        Session(object(), FIG1, frame_processes=-1)
+
+
+def test_main_refuses_a_negative_frame_process_count(capsys) -> None:
+    from ftws.app import main
+
+    with pytest.raises(SystemExit) as exc:
+        main(["--frame-processes", "-2"])
+    assert exc.value.code == 2
+    assert "--frame-processes must be >= 0, got -2" in capsys.readouterr().err

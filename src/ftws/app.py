@@ -57,6 +57,7 @@ from .gui.design import (
 )
 from .gui.design_file import design_from_json
 from .gui.frame import Frame, UpdateRequest, build_frame
+from .gui.frame_process import DEFAULT_FRAME_PROCESSES, FrameProcess
 from .gui.layers import LayerCache
 from .gui.layout import FOV_RAD, camera_view, needs_refit, plane_edge, plane_point
 from .gui.presets import DEFAULT_PRESET, PRESETS
@@ -82,9 +83,17 @@ class Session:
         app does), or the server itself (the benchmark, without a browser).
     design : Design
         The design shown first.
+    frame_processes : int
+        Extra lanes of the worker, each computing frames in a process of its own
+        (:class:`ftws.gui.frame_process.FrameProcess`): while one frame is being
+        computed, the next starts at once on another core. 0 (default) computes
+        on the worker's thread only; ``ftws-gui`` uses
+        :data:`~ftws.gui.frame_process.DEFAULT_FRAME_PROCESSES`.
     """
 
-    def __init__(self, target: Any, design: Design) -> None:
+    def __init__(self, target: Any, design: Design, *, frame_processes: int = 0) -> None:
+        if frame_processes < 0:
+            raise ValueError(f"frame_processes must be >= 0, got {frame_processes!r}")
         self.target = target
         # Guards design, point, visibility and scene writes. Re-entrant because
         # writing handle.value runs that handle's callbacks synchronously.
@@ -107,12 +116,14 @@ class Session:
         self._click_handler: Callable[[tuple[float, float]], None] | None = None
         self._click_mode = ""
         self._status_text = texts.STARTING
+        self._frame_lanes = [FrameProcess(self.layer_cache) for _ in range(frame_processes)]
         self.worker: LatestWorker[UpdateRequest, Frame] = LatestWorker(
             self._build_frame,
             self._publish,
             on_error=self._publish_error,
             on_busy=self._set_busy,
             name=f"ftws-gui-{self.name}",
+            lanes=self._frame_lanes,
         )
         self._build_gui()
         self.scene_writer.setup(design.reach, self._on_click)
@@ -600,6 +611,8 @@ class Session:
         self.task.close()
         self.studies.close()
         self.inspector.close()
+        for lane in self._frame_lanes:
+            lane.close()  # first: a frame waiting on a lane's process ends at once
         self.worker.close()
 
     @property
@@ -609,9 +622,11 @@ class Session:
 
 
 def make_server(
-    host: str, port: int, design: Design
+    host: str, port: int, design: Design, *, frame_processes: int = 0
 ) -> tuple[viser.ViserServer, dict[int, Session]]:
     """Start a viser server that gives every new tab its own :class:`Session`.
+
+    ``frame_processes`` is each session's (see :class:`Session`).
 
     Returns
     -------
@@ -630,7 +645,7 @@ def make_server(
 
     @server.on_client_connect
     def _(client: viser.ClientHandle) -> None:
-        sessions[client.client_id] = Session(client, design)
+        sessions[client.client_id] = Session(client, design, frame_processes=frame_processes)
 
     @server.on_client_disconnect
     def _(client: viser.ClientHandle) -> None:
@@ -656,7 +671,18 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser.add_argument("--host", default="127.0.0.1", help="address to listen on")
     parser.add_argument("--port", type=int, default=8080, help="port to listen on")
     parser.add_argument("--design", type=Path, help="open a saved design JSON file")
+    parser.add_argument(
+        "--frame-processes",
+        type=int,
+        default=DEFAULT_FRAME_PROCESSES,
+        metavar="N",
+        help="processes per tab that compute frames while another is being computed, so that "
+        "a dragged slider waits less (default: %(default)s on this machine; 0: the worker "
+        "thread only)",
+    )
     args = parser.parse_args(argv)
+    if args.frame_processes < 0:
+        parser.error(f"--frame-processes must be >= 0, got {args.frame_processes}")
     design = PRESETS[DEFAULT_PRESET]
     if args.design is not None:
         try:
@@ -665,7 +691,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             parser.error(f"--design {args.design}: {err}")
         if note:
             print(note)
-    server, _sessions = make_server(args.host, args.port, design)
+    server, _sessions = make_server(
+        args.host, args.port, design, frame_processes=args.frame_processes
+    )
     print(f"ftws-gui running at http://{args.host}:{server.get_port()}", flush=True)
     try:
         while True:

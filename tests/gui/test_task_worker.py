@@ -44,11 +44,10 @@ def test_the_process_gives_what_the_check_gives_here(checker) -> None:
 
 
 def test_a_workspace_with_physical_limits_is_checked_too(checker) -> None:
-    # Its non-circular curves do not pickle: the process computes it again from the
-    # robot and the resolution, and gives what the check gives here.
+    # Its corner traces' family functions pickle as the calls that made them.
     ws = ftws.compute((1.0, 2.0, 1.0), [(-11, 11), (-100, 100), (-150, 150)], [(-170.0, 170.0)] * 3)
-    with pytest.raises((AttributeError, TypeError)):
-        pickle.dumps(ws)
+    again = pickle.loads(pickle.dumps(ws))
+    assert [again.area(n) for n in ws.regions] == [ws.area(n) for n in ws.regions]
     for draft in (_path(), TaskDraft("points", np.array([[0.0, 2.1], [3.5, 0.0]]))):
         request = TaskCheckRequest(ws, draft)
         checker.submit(request)
@@ -56,6 +55,24 @@ def test_a_workspace_with_physical_limits_is_checked_too(checker) -> None:
         view, here = checker.views[-1], check_draft(request)
         assert view.request is request and view.summary == here.summary
         assert view.readout == here.readout
+
+
+class _Unpicklable(ftws.Workspace):
+    """A workspace that refuses to pickle (as one with a curve family that cannot)."""
+
+    def __reduce_ex__(self, protocol: object) -> object:
+        raise TypeError("cannot pickle this workspace")
+
+
+def test_a_workspace_that_does_not_pickle_is_computed_again_there(checker) -> None:
+    ws = ftws.compute(**a3(150.0).compute_kwargs())
+    odd = _Unpicklable(robot=ws.robot, regions=ws.regions, max_error=ws.max_error)
+    with pytest.raises(TypeError):
+        pickle.dumps(odd)
+    request = TaskCheckRequest(odd, _path())
+    checker.submit(request)
+    assert checker.wait_idle(60.0) and not checker.errors
+    assert checker.views[-1].summary == check_draft(request).summary
 
 
 def test_the_newest_request_wins(checker) -> None:
@@ -87,12 +104,12 @@ def test_a_dead_process_is_replaced_and_one_dying_mid_check_reported(checker) ->
     draft = _path()
     checker.submit(TaskCheckRequest(ws, draft))
     assert checker.wait_idle(60.0)
-    first = checker._process
+    first = checker._child._process
     first.kill()
     first.join(5.0)
     checker.submit(TaskCheckRequest(ws, draft))  # dead between checks: a new one, quietly
     assert checker.wait_idle(60.0) and not checker.errors and len(checker.views) == 2
-    second = checker._process
+    second = checker._child._process
     assert second is not first and second.is_alive()
     # A check of seconds (a path of 100000 vertices), killed while it runs.
     t = np.linspace(0.0, 1.0, 100_000)
@@ -106,6 +123,6 @@ def test_a_dead_process_is_replaced_and_one_dying_mid_check_reported(checker) ->
     assert "the task check process stopped unexpectedly" in message
     checker.submit(TaskCheckRequest(ws, draft))
     assert checker.wait_idle(60.0) and len(checker.views) == 3 and checker.running
-    third = checker._process
+    third = checker._child._process
     checker.close()
     assert not checker.running and not third.is_alive()

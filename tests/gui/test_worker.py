@@ -180,3 +180,137 @@ def test_closed_worker_ignores_new_requests() -> None:
     worker.close()
     worker.submit(1)
     assert worker.stats.events == 0 and sink.results == []
+
+
+def test_a_second_lane_takes_the_newest_request_while_the_first_is_busy() -> None:
+    release = threading.Event()
+    first_started = threading.Event()
+    on_lane: list[tuple[str, int]] = []
+
+    def slow(x: int) -> int:
+        on_lane.append(("first", x))
+        first_started.set()
+        release.wait(5.0)
+        return x
+
+    def quick(x: int) -> int:
+        on_lane.append(("second", x))
+        return x
+
+    sink = _Sink()
+    worker = gs.LatestWorker(slow, sink.publish, on_error=sink.error, lanes=[quick])
+    try:
+        assert worker.lanes == 2
+        worker.submit(1)
+        assert first_started.wait(5.0)
+        worker.submit(2)  # the first lane is busy: the second computes it at once
+        deadline = time.perf_counter() + 5.0
+        while not sink.results and time.perf_counter() < deadline:
+            time.sleep(0.01)
+        assert sink.results == [2]
+        release.set()
+        assert worker.wait_idle(5.0)
+        # Request 1 finished after request 2 was shown: it is dropped, not published.
+        assert on_lane == [("first", 1), ("second", 2)]
+        assert sink.results == [2] and not sink.errors
+        stats = worker.stats
+        assert (stats.events, stats.computations, stats.superseded) == (2, 2, 1)
+        assert len(stats.latency_s) == 1  # one published result answers both events
+    finally:
+        release.set()
+        worker.close()
+
+
+def test_lanes_publish_one_at_a_time_and_in_request_order() -> None:
+    rng = np.random.default_rng(7)
+    delays = {x: float(rng.uniform(0.0, 0.02)) for x in range(60)}
+    inside = threading.Lock()
+    overlaps: list[int] = []
+    published: list[int] = []
+
+    def compute(x: int) -> int:
+        time.sleep(delays[x])
+        return x
+
+    def publish(x: int) -> None:
+        if not inside.acquire(blocking=False):
+            overlaps.append(x)
+            return
+        try:
+            published.append(x)
+            time.sleep(0.002)
+        finally:
+            inside.release()
+
+    worker = gs.LatestWorker(compute, publish, on_error=print, lanes=[compute, compute])
+    try:
+        for x in range(60):
+            worker.submit(x)
+            time.sleep(0.004)
+        assert worker.wait_idle(10.0)
+        assert overlaps == []
+        assert published == sorted(published) and len(set(published)) == len(published)
+        assert published[-1] == 59  # the newest request is always shown
+        stats = worker.stats
+        assert stats.computations == stats.events - stats.dropped
+        assert len(published) == stats.computations - stats.superseded
+    finally:
+        worker.close()
+
+
+def test_a_lane_that_is_not_ready_is_passed_over() -> None:
+    class NotReady:
+        calls = 0
+
+        def ready(self) -> bool:
+            return False
+
+        def __call__(self, x: int) -> int:
+            NotReady.calls += 1
+            return x
+
+    release = threading.Event()
+    sink = _Sink()
+
+    def slow(x: int) -> int:
+        release.wait(5.0)
+        return x
+
+    worker = gs.LatestWorker(slow, sink.publish, on_error=sink.error, lanes=[NotReady()])
+    try:
+        worker.submit(1)
+        worker.submit(2)
+        time.sleep(0.05)
+        release.set()
+        assert worker.wait_idle(5.0)
+        assert NotReady.calls == 0 and sink.results[-1] == 2
+    finally:
+        release.set()
+        worker.close()
+
+
+def test_an_error_on_a_superseded_lane_is_not_reported() -> None:
+    release = threading.Event()
+    started = threading.Event()
+
+    def slow_fail(x: int) -> int:
+        started.set()
+        release.wait(5.0)
+        raise ValueError("stale design")
+
+    sink = _Sink()
+    worker = gs.LatestWorker(slow_fail, sink.publish, on_error=sink.error, lanes=[lambda x: x])
+    try:
+        worker.submit(1)
+        assert started.wait(5.0)
+        worker.submit(2)
+        deadline = time.perf_counter() + 5.0
+        while not sink.results and time.perf_counter() < deadline:
+            time.sleep(0.01)
+        release.set()
+        assert worker.wait_idle(5.0)
+        assert sink.results == [2] and sink.errors == []
+        assert worker.stats.superseded == 1 and worker.stats.errors == 0
+    finally:
+        release.set()
+        worker.close()

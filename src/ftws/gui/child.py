@@ -63,6 +63,9 @@ class ChildProcess:
         reply, until ``None`` or end of file.
     name : str
         Name of the process.
+    label : str, optional
+        What the process does, for messages ("the {label} process stopped
+        unexpectedly"); ``name`` by default.
 
     Attributes
     ----------
@@ -78,9 +81,10 @@ class ChildProcess:
     >>> child.close()
     """
 
-    def __init__(self, body: Callable[[Any], None], name: str) -> None:
+    def __init__(self, body: Callable[[Any], None], name: str, label: str | None = None) -> None:
         self._body = body
         self._name = name
+        self._label = name if label is None else label
         self._ctx = multiprocessing.get_context("spawn")
         self._lock = threading.Lock()  # the process and its pipe; held during a call
         self._process: Any = None
@@ -98,6 +102,22 @@ class ChildProcess:
     def ready(self) -> bool:
         """Whether a call would start at once: the process is up and no call is in progress."""
         return self._started.is_set() and not self._lock.locked() and self.running
+
+    def start(self) -> int:
+        """Start the process now if it is not running (blocking); return :attr:`generation`.
+
+        Raises
+        ------
+        ChildDied
+            The process ended while starting.
+        RuntimeError
+            After :meth:`close`.
+        """
+        with self._lock:
+            if self._closed:
+                raise RuntimeError(f"the {self._label} process is closed")
+            self._connection()
+            return self.generation
 
     def start_soon(self) -> None:
         """Start the process in the background (returns at once); :meth:`ready` tells when."""
@@ -126,16 +146,16 @@ class ChildProcess:
         """
         with self._lock:
             if self._closed:
-                raise RuntimeError(f"{self._name} is closed")
+                raise RuntimeError(f"the {self._label} process is closed")
             conn = self._connection()
             try:
                 conn.send(message)
                 return conn.recv()
             except (EOFError, OSError):
-                code = self._process.exitcode if self._process is not None else None
+                code = self._exit_code()
                 self._stop()
                 raise ChildDied(
-                    f"the {self._name} process stopped unexpectedly (exit code {code})"
+                    f"the {self._label} process stopped unexpectedly (exit code {code})"
                 ) from None
 
     def _connection(self) -> Any:
@@ -153,13 +173,21 @@ class ChildProcess:
             try:
                 parent.recv()  # the hello: imports done
             except (EOFError, OSError):
-                code = self._process.exitcode
+                code = self._exit_code()
                 self._stop()
                 raise ChildDied(
-                    f"the {self._name} process stopped while starting (exit code {code})"
+                    f"the {self._label} process stopped while starting (exit code {code})"
                 ) from None
             self._started.set()
         return self._conn
+
+    def _exit_code(self) -> int | None:
+        """The exit code of a process whose pipe broke (``None`` if it is still running)."""
+        process = self._process
+        if process is None:
+            return None
+        process.join(_EXIT_WAIT_S)
+        return process.exitcode
 
     def _stop(self) -> None:
         """End the process (under ``_lock``)."""

@@ -20,17 +20,21 @@ next request).
 
 from __future__ import annotations
 
+import os
 import pickle
 import time
 import traceback
 from typing import Any
 
-from .child import ChildDied, ChildProcess
+from .child import ChildProcess
 from .design import compute_design
 from .frame import Frame, UpdateRequest, frame_from_workspace
 from .layers import LayerCache
 
-__all__ = ["FrameProcess", "frame_body"]
+__all__ = ["DEFAULT_FRAME_PROCESSES", "FrameProcess", "frame_body"]
+
+#: Frame processes per tab that ``ftws-gui`` starts: one where there is a second core.
+DEFAULT_FRAME_PROCESSES = 1 if (os.cpu_count() or 1) >= 2 else 0
 
 
 def frame_body(conn: Any) -> None:
@@ -84,17 +88,19 @@ class FrameProcess:
     >>> frame = lane(UpdateRequest(design))
     >>> frame.workspace.area("WF") == build_frame(UpdateRequest(design)).workspace.area("WF")
     True
-    >>> lane.local_frames
-    0
+    >>> lane.frames, lane.local_frames
+    (1, 0)
     >>> lane.close()
     """
 
     def __init__(self, cache: LayerCache | None = None, *, start: bool = True) -> None:
         self.cache = LayerCache() if cache is None else cache
-        self._child = ChildProcess(frame_body, "ftws-frames")
-        #: Frames computed on the calling thread instead (workspace did not pickle, or
-        #: the process died).
+        self._child = ChildProcess(frame_body, "ftws-frames", "frame")
+        #: Frames this lane computed, and those of them computed on the calling thread
+        #: instead of the process (the workspace did not pickle, or the process died).
+        self.frames = 0
         self.local_frames = 0
+        self._closed = False
         if start:
             self._child.start_soon()
 
@@ -113,8 +119,11 @@ class FrameProcess:
         t0 = time.perf_counter()
         try:
             kind, *payload = self._child.call(request.design)
-        except ChildDied:
+        except RuntimeError:  # ChildDied, or closed
+            if self._closed:
+                raise ValueError("the frame process is closed") from None
             kind, payload = "local", []
+        self.frames += 1
         if kind == "error":
             raise ValueError(str(payload[0]))
         if kind == "workspace":
@@ -126,5 +135,6 @@ class FrameProcess:
         return frame_from_workspace(request, ws, self.cache, started=t0, engine_s=engine_s)
 
     def close(self) -> None:
-        """End the process (a frame in progress is computed here instead)."""
+        """End the process; a frame in progress then raises ``ValueError``."""
+        self._closed = True
         self._child.close()

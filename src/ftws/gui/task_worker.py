@@ -10,34 +10,32 @@ only waits on a pipe. It coalesces like :class:`~ftws.gui.worker.LatestWorker`
 (it is one): while a check runs, newer requests replace each other and only
 the newest is checked next.
 
-The request's workspace crosses the pipe (a pickled
-:class:`ftws.Workspace` holds its regions: about 26 kB and 0.5 ms for Fig. 1);
-a workspace that does not pickle (with physical limits, the engine's
-non-circular curves hold local functions) crosses as its robot and
-resolution instead, and the process computes it again (:class:`_Recompute`;
-its own region cache makes a repeated design cheap). A draft crosses only
-when it changed. A report (:class:`ftws.TaskReport`)
+The process is a :class:`~ftws.gui.child.ChildProcess` (started with the
+first check, and again after it died). The request's workspace crosses the
+pipe (a pickled :class:`ftws.Workspace` holds its regions: about 26 kB and
+0.5 ms for Fig. 1; with physical limits too, the non-circular curve families
+pickle as the calls that made them); a workspace that would not pickle (a
+guard for curve families to come) crosses as its robot and resolution
+instead, and the process computes it again (:class:`_Recompute`; its own
+region cache makes a repeated design cheap). A draft crosses only when it
+changed, or when the process is a new one. A report (:class:`ftws.TaskReport`)
 does not cross, so views from the process carry its plain-data summary.
 """
 
 from __future__ import annotations
 
-import multiprocessing
 import pickle
-import threading
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
 from ..robot import Robot
 from ..workspace import Workspace, compute_robot
+from .child import ChildDied, ChildProcess
 from .task import TaskCheckRequest, TaskDraft, TaskView, check_draft, draft_view
 from .worker import LatestWorker, WorkerStats
 
 __all__ = ["TaskChecker"]
-
-#: Seconds a closing checker process gets to exit before it is killed.
-_EXIT_WAIT_S = 1.0
 
 
 @dataclass(frozen=True)
@@ -118,11 +116,9 @@ class TaskChecker:
         on_busy: Callable[[bool], None] | None = None,
         name: str = "ftws-task-check",
     ) -> None:
-        self._ctx = multiprocessing.get_context("spawn")  # fork is unsafe in a threaded server
-        self._process: Any = None
-        self._conn: Any = None
-        self._sent: TaskDraft | None = None  # the draft the process holds
-        self._lock = threading.Lock()  # the process and its pipe
+        self._child = ChildProcess(_check_child, "ftws-task-check", "task check")
+        # The draft the process holds, and the process (its generation) holding it.
+        self._sent: tuple[TaskDraft, int] | None = None
         self._closed = False
         #: The coalescing worker whose thread talks to the process.
         self.worker: LatestWorker[TaskCheckRequest, TaskView] = LatestWorker(
@@ -145,78 +141,40 @@ class TaskChecker:
     @property
     def running(self) -> bool:
         """Whether the checker process is alive."""
-        with self._lock:
-            return self._process is not None and self._process.is_alive()
+        return self._child.running
 
     def _check(self, request: TaskCheckRequest) -> TaskView:
         draft = request.draft
         if request.workspace is None or not len(draft) or draft.error:
             return draft_view(request)
-        with self._lock:
-            if self._closed:
-                raise ValueError("the task checker is closed")
-            conn = self._connection()
+        if self._closed:
+            raise ValueError("the task checker is closed")
+        ws = request.workspace
+        try:
+            # Only the worker's thread calls this: _sent cannot change in between.
+            generation = self._child.start()
+            held = self._sent == (draft, generation)
             try:
-                ws = request.workspace
-                new = None if draft is self._sent else draft
-                try:
-                    conn.send((ws, new))
-                except (pickle.PicklingError, AttributeError, TypeError):
-                    # Pickling failed before anything was written: send the inputs.
-                    conn.send((_Recompute(ws.robot, ws.max_error), new))
-                self._sent = draft
-                reply = conn.recv()
-            except (EOFError, OSError):
-                code = self._process.exitcode if self._process is not None else None
-                self._stop()
-                raise ValueError(
-                    f"the task check process stopped unexpectedly (exit code {code}); "
-                    "the next check starts a new one"
-                ) from None
+                reply = self._child.call((ws, None if held else draft))
+            except (pickle.PicklingError, AttributeError, TypeError):
+                # Pickling failed before anything was written: send the inputs.
+                reply = self._child.call(
+                    (_Recompute(ws.robot, ws.max_error), None if held else draft)
+                )
+        except ChildDied as exc:
+            self._sent = None
+            raise ValueError(f"{exc}; the next check starts a new one") from None
+        except RuntimeError as exc:  # closed meanwhile
+            raise ValueError(str(exc)) from None
+        self._sent = (draft, self._child.generation)
         kind, *payload = reply
         if kind == "error":
             raise ValueError(str(payload[0]))
         summary, error, drawing, readout, check_s = payload
         return TaskView(request, summary, error, drawing, readout, check_s)
 
-    def _connection(self) -> Any:
-        """The pipe to the process, started if needed (under ``_lock``)."""
-        if self._process is None or not self._process.is_alive():
-            self._stop()
-            parent, child = self._ctx.Pipe()
-            self._process = self._ctx.Process(
-                target=_check_child, args=(child,), name="ftws-task-check", daemon=True
-            )
-            self._process.start()
-            child.close()
-            self._conn = parent
-            self._sent = None
-        return self._conn
-
-    def _stop(self) -> None:
-        """End the process (under ``_lock``)."""
-        process, conn = self._process, self._conn
-        self._process = self._conn = None
-        self._sent = None
-        if conn is not None:
-            try:
-                conn.send(None)
-            except (OSError, ValueError):
-                pass
-        if process is not None:
-            process.join(_EXIT_WAIT_S)
-            if process.is_alive():
-                process.kill()
-                process.join(_EXIT_WAIT_S)
-        if conn is not None:
-            conn.close()
-
     def close(self) -> None:
         """End the process (a check in progress ends at once) and the thread."""
         self._closed = True
-        process = self._process  # read without the lock: a check may hold it, waiting
-        if process is not None and process.is_alive():
-            process.kill()  # the waiting thread then gets EOF and lets go of the lock
+        self._child.close()
         self.worker.close()
-        with self._lock:
-            self._stop()

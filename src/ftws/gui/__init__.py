@@ -27,6 +27,8 @@ write handles. One job per module:
 - :mod:`~ftws.gui.task`: the Task folder's draft, undo, files, check and drawing;
 - :mod:`~ftws.gui.task_texts`: the Task folder's texts;
 - :mod:`~ftws.gui.task_worker`: the task's check in a process of its own;
+- :mod:`~ftws.gui.child`: a spawned helper process on a pipe (task check, frame lane);
+- :mod:`~ftws.gui.frame_process`: a lane of the worker computing frames in a process;
 - :mod:`~ftws.gui.session`: the interface through which panels use their session.
 
 Every public name of these modules is also importable from ``ftws.gui`` itself.
@@ -44,6 +46,7 @@ from .atlas import (
     ratio_labels,
     read_atlas,
 )
+from .child import ChildDied, ChildProcess, echo_body
 from .constants import (
     ANGLE_RANGE_DEG,
     ANGLE_STEP_DEG,
@@ -82,7 +85,15 @@ from .design import (
     with_physical,
 )
 from .design_file import design_from_dict, design_from_json
-from .frame import CANDIDATE_REGIONS, Frame, UpdateRequest, arm_points, build_frame
+from .frame import (
+    CANDIDATE_REGIONS,
+    Frame,
+    UpdateRequest,
+    arm_points,
+    build_frame,
+    frame_from_workspace,
+)
+from .frame_process import DEFAULT_FRAME_PROCESSES, FrameProcess, frame_body
 from .inspection import (
     ANIMATION_FRAMES,
     ANIMATION_LEAD_S,
@@ -362,6 +373,8 @@ __all__ = [
     "changed_parameter",
     "check_design",
     "check_draft",
+    "ChildDied",
+    "ChildProcess",
     "clamp_design",
     "clamp_pose_deg",
     "compute_design",
@@ -384,6 +397,7 @@ __all__ = [
     "CubeFrame",
     "CubeLabel",
     "curve_summary",
+    "DEFAULT_FRAME_PROCESSES",
     "DEFAULT_PARAMETER",
     "default_physical",
     "DEFAULT_PHYSICAL_DEG",
@@ -395,6 +409,7 @@ __all__ = [
     "design_from_result",
     "DESIGN_VERSION",
     "draft_view",
+    "echo_body",
     "EDGE_LIFT",
     "FAILURE_PROBABILITY",
     "FAILURE_PROBABILITY_STEP",
@@ -404,6 +419,9 @@ __all__ = [
     "FOLLOW",
     "FOV_RAD",
     "Frame",
+    "frame_body",
+    "frame_from_workspace",
+    "FrameProcess",
     "geojson_failed",
     "GRID_CELL",
     "GRID_CELL_RGB",
@@ -486,8 +504,8 @@ __all__ = [
     "OUTSIDE_RGB",
     "padded_segments",
     "Pair",
-    "parameter",
     "Parameter",
+    "parameter",
     "parameter_label",
     "parameter_range",
     "parameter_value",

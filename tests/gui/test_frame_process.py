@@ -131,3 +131,17 @@ def test_child_process_starts_in_the_background() -> None:
         assert child.call(3) == 3 and child.generation == 1
     finally:
         child.close()
+
+
+def test_a_starved_process_is_passed_over_for_a_while(lane) -> None:
+    lane(gs.UpdateRequest(gs.PRESETS["Fig. 1"]))
+    assert 0.0 < lane.core_share <= 1.0  # measured by the process
+    lane._wall_s = lane._cpu_s = lane._idle_until = 0.0  # as new (the machine may be busy)
+    assert lane.ready()
+    lane._measured(0.10, 0.09)  # a core of its own: still used
+    assert lane.ready()
+    lane._measured(0.10, 0.02)  # another job holds the cores: a second computation would wait
+    assert lane.core_share == 1.0  # the average starts afresh with the probe
+    assert not lane.ready()
+    lane._idle_until = time.perf_counter()  # the pause is over: one frame measures again
+    assert lane.ready()

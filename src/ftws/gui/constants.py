@@ -19,6 +19,8 @@ __all__ = [
     "DESIGN_VERSION",
     "FAILURE_PROBABILITY",
     "FAILURE_PROBABILITY_STEP",
+    "FRAME_PROCESS_MIN_SHARE",
+    "FRAME_PROCESS_PROBE_S",
     "LINK_RANGE",
     "LINK_STEP",
     "LINK_TYPED_STEP",
@@ -57,3 +59,9 @@ MAX_SEED = 2**31 - 1
 FAILURE_PROBABILITY = (0.01, 0.01, 0.01)
 #: Step of the failure-probability boxes.
 FAILURE_PROBABILITY_STEP = 0.001
+#: A frame process whose computations get less than this share of a core (CPU
+#: time / wall time, averaged) is passed over: the machine has no spare core,
+#: and a second computation at once would only slow both.
+FRAME_PROCESS_MIN_SHARE = 0.75
+#: ... for this long (seconds); then one frame measures the share again.
+FRAME_PROCESS_PROBE_S = 2.0

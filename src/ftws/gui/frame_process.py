@@ -8,6 +8,14 @@ progress and then for its own, about twice the compute time. A
 computes, the newest request is computed at once in a spawned process (the
 second core), so an event waits at most about half a computation more.
 
+A second computation at once only helps where a core is free. The process
+measures the share of a core each of its computations got (CPU time / wall
+time): while that share stays below
+:data:`~ftws.gui.constants.FRAME_PROCESS_MIN_SHARE` (another job keeps the
+cores busy), :meth:`FrameProcess.ready` says no and the worker computes on its
+thread alone; every :data:`~ftws.gui.constants.FRAME_PROCESS_PROBE_S` one
+frame measures again.
+
 The request's design crosses the pipe; the computed :class:`ftws.Workspace`
 comes back pickled (about 30-60 kB, 1 ms) and is converted for drawing on the
 lane's thread with the session's :class:`~ftws.gui.layers.LayerCache`. The
@@ -27,6 +35,7 @@ import traceback
 from typing import Any
 
 from .child import ChildProcess
+from .constants import FRAME_PROCESS_MIN_SHARE, FRAME_PROCESS_PROBE_S
 from .design import compute_design
 from .frame import Frame, UpdateRequest, frame_from_workspace
 from .layers import LayerCache
@@ -40,9 +49,10 @@ DEFAULT_FRAME_PROCESSES = 1 if (os.cpu_count() or 1) >= 2 else 0
 def frame_body(conn: Any) -> None:
     """Body of the frame process: a :class:`~ftws.gui.design.Design` in, its workspace out.
 
-    Replies ``("workspace", ws, engine_s)``, ``("error", message)`` for a
-    design the engine rejects (or an unexpected error, its traceback printed
-    here), or ``("local", engine_s)`` for a workspace that does not pickle.
+    Replies ``("workspace", ws, engine_s, cpu_s)`` (the engine's wall and CPU
+    seconds), ``("error", message)`` for a design the engine rejects (or an
+    unexpected error, its traceback printed here), or ``("local", engine_s,
+    cpu_s)`` for a workspace that does not pickle.
     """
     while True:
         try:
@@ -52,6 +62,7 @@ def frame_body(conn: Any) -> None:
         if design is None:
             return
         t0 = time.perf_counter()
+        c0 = time.process_time()
         try:
             ws = compute_design(design)
         except ValueError as exc:
@@ -62,11 +73,12 @@ def frame_body(conn: Any) -> None:
             conn.send(("error", f"{type(exc).__name__}: {exc}"))
             continue
         engine_s = time.perf_counter() - t0
+        cpu_s = time.process_time() - c0
         try:
-            conn.send(("workspace", ws, engine_s))
+            conn.send(("workspace", ws, engine_s, cpu_s))
         except (pickle.PicklingError, AttributeError, TypeError):
             # Pickling failed before anything was written.
-            conn.send(("local", engine_s))
+            conn.send(("local", engine_s, cpu_s))
 
 
 class FrameProcess:
@@ -101,12 +113,35 @@ class FrameProcess:
         self.frames = 0
         self.local_frames = 0
         self._closed = False
+        # Running sums (decaying) of the process's engine CPU and wall seconds, and
+        # until when the lane is passed over (time.perf_counter()).
+        self._cpu_s = 0.0
+        self._wall_s = 0.0
+        self._idle_until = 0.0
         if start:
             self._child.start_soon()
 
     def ready(self) -> bool:
-        """Whether the process is up and idle (the worker passes over this lane otherwise)."""
-        return self._child.ready()
+        """Whether the process is up, idle and had a core of its own lately.
+
+        The worker passes over this lane otherwise.
+        """
+        return self._child.ready() and time.perf_counter() >= self._idle_until
+
+    @property
+    def core_share(self) -> float:
+        """The share of a core the process's computations got lately (1.0 before any)."""
+        return self._cpu_s / self._wall_s if self._wall_s > 0 else 1.0
+
+    def _measured(self, engine_s: float, cpu_s: float) -> None:
+        """Count one computation's wall and CPU time; pass over the lane if it was starved."""
+        decay = 0.7  # the last few computations count
+        self._wall_s = decay * self._wall_s + engine_s
+        self._cpu_s = decay * self._cpu_s + min(cpu_s, engine_s)
+        if self.core_share < FRAME_PROCESS_MIN_SHARE:
+            self._idle_until = time.perf_counter() + FRAME_PROCESS_PROBE_S
+            # The probe after the pause starts the average afresh.
+            self._wall_s = self._cpu_s = 0.0
 
     def __call__(self, request: UpdateRequest) -> Frame:
         """Compute ``request``'s frame: the workspace in the process, the layers here.
@@ -127,7 +162,8 @@ class FrameProcess:
         if kind == "error":
             raise ValueError(str(payload[0]))
         if kind == "workspace":
-            ws, engine_s = payload
+            ws, engine_s, cpu_s = payload
+            self._measured(engine_s, cpu_s)
         else:
             self.local_frames += 1
             ws = compute_design(request.design)

@@ -215,10 +215,13 @@ def bench_viser(
         )
         _report(stats, settle, late, load, cpu, session.frames)
         if frame_processes:
+            lanes_used = session._frame_lanes  # type: ignore[attr-defined]
             print(
-                f"  results superseded on another lane {stats.superseded}; frames computed on "
-                f"a lane's thread instead of its process "
-                f"{sum(lane.local_frames for lane in session._frame_lanes)}"
+                f"  computed by the frame processes {sum(lane.frames for lane in lanes_used)} "
+                f"of {stats.computations} (of which on the lane's thread instead "
+                f"{sum(lane.local_frames for lane in lanes_used)}); core share of the "
+                f"process {', '.join(f'{lane.core_share:.2f}' for lane in lanes_used)}; "
+                f"results superseded by a newer one {stats.superseded}"
             )
         n = max(1, stats.computations)
         print(

@@ -46,7 +46,7 @@ from .atlas import (
     ratio_labels,
     read_atlas,
 )
-from .child import ChildDied, ChildProcess, echo_body
+from .child import ChildDied, ChildProcess, echo_body, messages
 from .constants import (
     ANGLE_RANGE_DEG,
     ANGLE_STEP_DEG,
@@ -485,6 +485,7 @@ __all__ = [
     "membership_markdown",
     "mesh_from_geometry",
     "MESH_METHODS",
+    "messages",
     "MIN_VERTICES",
     "needs_refit",
     "NO_JOINT",

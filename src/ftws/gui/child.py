@@ -11,18 +11,18 @@ progress included.
 
 The process runs ``body(conn)``, a module-level function (the process is
 spawned: fork is unsafe in a threaded server) that answers each message it
-receives with one reply and returns when it receives ``None`` or the pipe
-closes.
+receives with one reply (``for message in messages(conn)``) and returns when
+it receives ``None`` or the pipe closes.
 """
 
 from __future__ import annotations
 
 import multiprocessing
 import threading
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from typing import Any
 
-__all__ = ["ChildDied", "ChildProcess", "echo_body"]
+__all__ = ["ChildDied", "ChildProcess", "echo_body", "messages"]
 
 #: Seconds a closing process gets to exit before it is killed.
 _EXIT_WAIT_S = 1.0
@@ -41,8 +41,8 @@ def _child_main(body: Callable[[Any], None], conn: Any) -> None:
     body(conn)
 
 
-def echo_body(conn: Any) -> None:
-    """A process body that replies with each message it receives (for examples and tests)."""
+def messages(conn: Any) -> Iterator[Any]:
+    """The messages a process body receives, until ``None`` or the pipe closes."""
     while True:
         try:
             message = conn.recv()
@@ -50,6 +50,12 @@ def echo_body(conn: Any) -> None:
             return
         if message is None:
             return
+        yield message
+
+
+def echo_body(conn: Any) -> None:
+    """A process body that replies with each message it receives (for examples and tests)."""
+    for message in messages(conn):
         conn.send(message)
 
 

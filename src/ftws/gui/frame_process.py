@@ -34,7 +34,7 @@ import time
 import traceback
 from typing import Any
 
-from .child import ChildProcess
+from .child import ChildProcess, messages
 from .constants import FRAME_PROCESS_MIN_SHARE, FRAME_PROCESS_PROBE_S
 from .design import compute_design
 from .frame import Frame, UpdateRequest, frame_from_workspace
@@ -54,13 +54,7 @@ def frame_body(conn: Any) -> None:
     unexpected error, its traceback printed here), or ``("local", engine_s,
     cpu_s)`` for a workspace that does not pickle.
     """
-    while True:
-        try:
-            design = conn.recv()
-        except (EOFError, OSError):
-            return
-        if design is None:
-            return
+    for design in messages(conn):
         t0 = time.perf_counter()
         c0 = time.process_time()
         try:

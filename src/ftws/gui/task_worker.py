@@ -31,7 +31,7 @@ from typing import Any
 
 from ..robot import Robot
 from ..workspace import Workspace, compute_robot
-from .child import ChildDied, ChildProcess
+from .child import ChildDied, ChildProcess, messages
 from .task import TaskCheckRequest, TaskDraft, TaskView, check_draft, draft_view
 from .worker import LatestWorker, WorkerStats
 
@@ -53,13 +53,7 @@ class _Recompute:
 def _check_child(conn: Any) -> None:
     """Body of the checker process: ``(workspace, draft or None)`` in, a view's parts out."""
     draft: TaskDraft | None = None
-    while True:
-        try:
-            message = conn.recv()
-        except (EOFError, OSError):
-            return
-        if message is None:
-            return
+    for message in messages(conn):
         workspace, new_draft = message
         if new_draft is not None:
             draft = new_draft

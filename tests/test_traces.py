@@ -97,3 +97,33 @@ def test_null_q1_family_points_are_its_forward_map_bit_for_bit() -> None:
             assert np.abs(residual).max(initial=0.0) < 1e-12  # closed form: rounding only
             defined += int(ok.sum())
     assert defined > 500  # most parameters are defined: configurations are compared
+
+
+def test_every_family_pickles_and_evaluates_the_same_after() -> None:
+    # A workspace crosses to processes pickled (the GUI's frame lane, the task
+    # check): the generic corner family (joint 1 locked) is made again from its
+    # arguments, the one-pass families are plain objects; all give the same floats.
+    import pickle
+
+    rng = np.random.default_rng(11)
+    kinds = set()
+    for robot in ROBOTS:
+        for locked in JOINTS:
+            ranges = robot.ranges_locked(locked)
+            faces = [(j, v) for j in JOINTS if j != locked for v in ranges[j - 1].ends()]
+            pairs = [
+                (a, b)
+                for k, a in enumerate(faces)
+                for b in faces[k + 1 :]
+                if not (6 - locked - a[0] == 1 and 6 - locked - b[0] == 1)
+            ]
+            if not pairs:
+                continue
+            family, signs = corner_family(robot.links, locked, pairs, ranges)
+            again = pickle.loads(pickle.dumps(family))
+            kinds.add(type(family).__name__)
+            lim = ranges[locked - 1]
+            t = rng.uniform(lim.lower, lim.lower + lim.span, 300)
+            member = rng.integers(0, len(signs), 300)
+            assert np.array_equal(_bits(again(t, member)), _bits(family(t, member)))
+    assert kinds == {"_CornerFamily", "_Remade"}  # both kinds were pickled

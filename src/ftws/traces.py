@@ -70,7 +70,43 @@ def corner_family(
     """
     if locked != 1 and all(ja == 1 for (ja, _), _ in pairs):
         return _CornerFamily.of(links, locked, pairs, ranges)
-    return _generic_corner_family(links, locked, pairs, ranges)
+    args = (tuple(float(v) for v in links), locked, tuple(pairs), tuple(ranges))
+    family, signs = _generic_corner_family(*args)
+    return _Remade(family, _generic_corner_function, args), signs
+
+
+def _generic_corner_function(*args: object) -> FamilyFunction:
+    """:func:`_generic_corner_family`'s family function alone (what :class:`_Remade` makes)."""
+    return _generic_corner_family(*args)[0]  # type: ignore[arg-type]
+
+
+class _Remade:
+    """A family function that pickles as the call that made it (a closure does not).
+
+    A workspace crosses to and from processes pickled (the GUI's frame lane,
+    the task check); a generic corner family is then made again from the same
+    arguments on the other side: the same closure, the same floats.
+    """
+
+    __slots__ = ("_args", "_func", "_make")
+
+    def __init__(
+        self, func: FamilyFunction, make: Callable[..., FamilyFunction], args: tuple[object, ...]
+    ) -> None:
+        self._func = func
+        self._make = make
+        self._args = args
+
+    def __call__(self, t: Array, member: IntArray) -> Array:
+        return self._func(t, member)
+
+    def __reduce__(self) -> tuple[object, ...]:
+        return (_remake, (self._make, self._args))
+
+
+def _remake(make: Callable[..., FamilyFunction], args: tuple[object, ...]) -> _Remade:
+    """Unpickle a :class:`_Remade`: call ``make`` again."""
+    return _Remade(make(*args), make, args)
 
 
 def _generic_corner_family(

@@ -273,7 +273,8 @@ def _subintervals(
     """Sub-intervals of ``interval`` between breakpoints, as offsets from its start.
 
     Returns ``lo``, ``hi`` (N, M) offsets (radians), ``valid`` (N, M) and
-    ``ok`` (N, M): whether the held angle works throughout the sub-interval.
+    ``ok`` (N, M): whether the held angle works throughout the sub-interval
+    (False where it is not valid).
     """
     span = interval.span
     # interval_offset of the breakpoints (NaN where there is none), inside (0, span).
@@ -288,8 +289,14 @@ def _subintervals(
     u = u[:, : max(2, int(np.isfinite(u).sum(axis=1).max()))]
     lo, hi = u[:, :-1], u[:, 1:]
     valid = np.isfinite(lo) & np.isfinite(hi)
-    sample = np.where(valid, lo + GOLDEN * (hi - lo), 0.0)
-    ok = locked_feasible(links, pts, locked, interval.lower + sample, ranges)
+    # Only the valid sub-intervals are sampled (a third to a half of the grid is
+    # NaN): their samples as one column, each with its point (the same
+    # operations on each element as on the whole grid).
+    rows = np.nonzero(valid)[0]
+    lo_v, hi_v = lo[valid], hi[valid]
+    theta = (interval.lower + (lo_v + GOLDEN * (hi_v - lo_v)))[:, None]
+    ok = np.zeros(valid.shape, dtype=bool)
+    ok[valid] = locked_feasible(links, pts[rows], locked, theta, ranges)[:, 0]
     return lo, hi, valid, ok
 
 

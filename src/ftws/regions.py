@@ -156,25 +156,98 @@ def _distance_to_curves(
     others = [k for k, c in enumerate(curves) if not isinstance(c, Arc)]
     if others:
         polys = [curves[k].coarse(SIDE_POLYLINE_ERROR * scale)[1] for k in others]
-        lo = np.array([p.min(axis=0) for p in polys])
-        hi = np.array([p.max(axis=0) for p in polys])
-        # Only the (point, curve) pairs whose box is within reach are measured, in
-        # one shapely call; the others stay infinitely far.
-        gap = np.maximum(np.maximum(lo[None] - points[:, None], points[:, None] - hi[None]), 0.0)
-        pi, ci = np.nonzero(np.hypot(gap[..., 0], gap[..., 1]) <= within)
-        near = np.full((len(points), len(others)), np.inf)
-        if len(pi):
-            owner = np.repeat(np.arange(len(polys)), [len(p) for p in polys])
-            lines = shapely.linestrings(np.concatenate(polys), indices=owner)
-            # One point geometry per point (a point is paired with several curves).
-            paired = np.zeros(len(points), dtype=bool)
-            paired[pi] = True
-            used = np.flatnonzero(paired)
-            geoms = np.empty(len(points), dtype=object)
-            geoms[used] = shapely.points(points[used])
-            near[pi, ci] = shapely.distance(geoms[pi], lines[ci])
-        out[:, others] = near
+        out[:, others] = _distance_to_polylines(points, polys, within)
     return out
+
+
+def _distance_to_polylines(points: Array, polys: Sequence[Array], within: float) -> Array:
+    """Distance from each point to each polyline, shape (N, P); beyond ``within`` maybe infinity.
+
+    Only the segments whose box, grown by ``within``, holds the point are
+    measured (found through a grid of cells as large as the largest grown
+    box: a segment lies in at most 2 x 2 cells, a point in one), each with
+    GEOS's point-to-segment distance (the floats of ``shapely.distance``); a
+    polyline's distance is the least over its segments, and every segment
+    nearer than ``within`` is measured.
+    """
+    near = np.full((len(points), len(polys)), np.inf)
+    sizes = np.array([len(p) - 1 for p in polys], dtype=np.intp)
+    if len(points) == 0 or not sizes.any():
+        return near
+    verts = np.concatenate(polys)
+    last = np.cumsum(sizes + 1) - 1
+    start = np.ones(len(verts), dtype=bool)
+    start[last] = False  # segment k runs from vertex k to k + 1 within one polyline
+    a = verts[start]
+    b = verts[np.flatnonzero(start) + 1]
+    owner = np.repeat(np.arange(len(polys)), sizes)
+    if not np.isfinite(within):  # every segment
+        pi = np.repeat(np.arange(len(points)), len(a))
+        si = np.tile(np.arange(len(a)), len(points))
+        np.minimum.at(near, (pi, owner[si]), _point_segment_distance(points[pi], a[si], b[si]))
+        return near
+    lo = np.minimum(a, b) - within
+    hi = np.maximum(a, b) + within
+    origin = lo.min(axis=0)
+    cell = float((hi - lo).max())
+    if not (cell > 0 and np.isfinite(cell)):
+        cell = 1.0
+    c0 = np.floor((lo - origin) / cell).astype(np.intp)
+    c1 = np.floor((hi - origin) / cell).astype(np.intp)
+    rows = int(c1[:, 1].max()) + 2
+    # Each segment in the cells its grown box touches (at most 2 x 2).
+    keys = []
+    segs = []
+    for dx in (0, 1):
+        for dy in (0, 1):
+            ok = (c0[:, 0] + dx <= c1[:, 0]) & (c0[:, 1] + dy <= c1[:, 1])
+            keys.append((c0[ok, 0] + dx) * rows + (c0[ok, 1] + dy))
+            segs.append(np.flatnonzero(ok))
+    key = np.concatenate(keys)
+    seg = np.concatenate(segs)
+    order = np.argsort(key, kind="stable")
+    key, seg = key[order], seg[order]
+    with np.errstate(invalid="ignore"):  # a point that is not finite is in no cell
+        pc = np.floor((points - origin) / cell)
+        inside = np.all((pc >= 0) & (pc < [float(c1[:, 0].max()) + 1, rows - 1]), axis=1)
+        pk = np.where(inside, pc[:, 0] * rows + pc[:, 1], -1).astype(np.intp)
+    first = np.searchsorted(key, pk, side="left")
+    count = np.searchsorted(key, pk, side="right") - first
+    count[~inside] = 0
+    total = int(count.sum())
+    if total == 0:
+        return near
+    pi = np.repeat(np.arange(len(points)), count)
+    # The segments of each point's cell: runs first[k] .. first[k] + count[k] of seg.
+    run = np.arange(total) - np.repeat(np.cumsum(count) - count, count)
+    si = seg[run + np.repeat(first, count)]
+    p = points[pi]
+    held = np.all((p >= lo[si]) & (p <= hi[si]), axis=1)
+    pi, si, p = pi[held], si[held], p[held]
+    d = _point_segment_distance(p, a[si], b[si])
+    np.minimum.at(near, (pi, owner[si]), d)
+    return near
+
+
+def _point_segment_distance(p: Array, a: Array, b: Array) -> Array:
+    """Distance from points ``p`` to segments ``a b``, shape (N,), as GEOS computes it.
+
+    GEOS's ``Distance::pointToSegment``, operation for operation: the
+    projection ``r`` onto the segment; an end's distance where ``r`` falls
+    outside (0, 1) or the segment is a point, else ``|s| sqrt(len2)``.
+    """
+    abx, aby = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]
+    len2 = abx * abx + aby * aby
+    pax, pay = p[:, 0] - a[:, 0], p[:, 1] - a[:, 1]
+    point = len2 == 0
+    safe = np.where(point, 1.0, len2)
+    r = (pax * abx + pay * aby) / safe
+    s = ((a[:, 1] - p[:, 1]) * abx - (a[:, 0] - p[:, 0]) * aby) / safe
+    to_a = np.sqrt(pax * pax + pay * pay)
+    pbx, pby = p[:, 0] - b[:, 0], p[:, 1] - b[:, 1]
+    to_b = np.sqrt(pbx * pbx + pby * pby)
+    inner = np.abs(s) * np.sqrt(safe)
+    return np.where(point | (r <= 0.0), to_a, np.where(r >= 1.0, to_b, inner))
 
 
 def _side_tests(

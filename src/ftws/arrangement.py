@@ -55,7 +55,6 @@ from .tolerances import (
     COPY_SAMPLES,
     COPY_TOL,
     FEW_CUTS,
-    FEW_SAME_PIECES,
     MERGE_TOL,
     SAME_PIECE_ANGLE,
     SAME_PIECE_FRACTION,
@@ -287,22 +286,20 @@ def split_into_pieces(
     members: dict[int, list[int]] = {}
     for k, g in coincident.items():
         members.setdefault(g, []).append(k)
-    for grouped in members.values():
-        angles = np.concatenate([np.array(cuts[k]) for k in grouped])
-        for k in grouped:
-            arc = curves[k]
-            assert isinstance(arc, Arc)
-            mapped = arc_param(angles, arc.phi0, arc.span)
-            cuts[k].extend(mapped[np.isfinite(mapped)].tolist())
-    if sum(len(c) for c in cuts) <= FEW_CUTS:
+    extra_vals, extra_owner = _shared_cuts(curves, cuts, members)
+    if sum(len(c) for c in cuts) + len(extra_vals) <= FEW_CUTS:
+        for k, v in zip(extra_owner.tolist(), extra_vals.tolist()):
+            cuts[k].append(v)
         return _pieces_from_few_cuts(curves, cuts, coincident, TANGENT_TOL * scale)
     # All curves' cuts at once: clipped to the curve, sorted, duplicates and cuts
-    # closer than MERGE_TOL to the previous one dropped, the last one on the end.
+    # closer than MERGE_TOL to the previous one dropped, the last one on the end
+    # (the order in which the cuts come does not matter: they are sorted).
     sizes = np.array([len(c) for c in cuts])
-    owner = np.repeat(np.arange(n), sizes)
+    owner = np.concatenate([np.repeat(np.arange(n), sizes), extra_owner])
     t0 = np.array([c.t0 for c in curves], dtype=float)
     t1 = np.array([c.t1 for c in curves], dtype=float)
-    vals = np.clip(np.array([v for c in cuts for v in c], dtype=float), t0[owner], t1[owner])
+    vals = np.array([v for c in cuts for v in c], dtype=float)
+    vals = np.clip(np.concatenate([vals, extra_vals]), t0[owner], t1[owner])
     order = np.lexsort((vals, owner))
     vals, owner = vals[order], owner[order]
     first = np.ones(len(vals), dtype=bool)
@@ -319,53 +316,108 @@ def split_into_pieces(
     # Consecutive cuts of one curve bound a piece.
     inner = np.flatnonzero(~last)
     pk, pa, pb = owner[inner], vals[inner], vals[inner + 1]
-    # Pieces of coincident arcs: keep one of each shared piece, in order.
-    drop = np.zeros(len(pk), dtype=bool)
-    same_circle = TANGENT_TOL * scale
-    group_of = np.full(n, -1)
-    for k, g in coincident.items():
-        group_of[k] = g
-    piece_group = group_of[pk]
-    for g in members:
-        at = np.flatnonzero(piece_group == g)
-        if len(at) < 2:
-            continue
-        group_arcs = [c for k in pk[at].tolist() if isinstance(c := curves[k], Arc)]
-        cen = np.array([c.center for c in group_arcs])
-        rad = np.array([c.radius for c in group_arcs])
-        mid = 0.5 * (pa[at] + pb[at])
-        span = pb[at] - pa[at]
-        tol = np.minimum(SAME_PIECE_ANGLE, SAME_PIECE_FRACTION * np.minimum.outer(span, span))
-        same = (
-            (np.abs(cen[:, None, 0] - cen[None, :, 0]) <= same_circle)
-            & (np.abs(cen[:, None, 1] - cen[None, :, 1]) <= same_circle)
-            & (np.abs(rad[:, None] - rad[None, :]) <= same_circle)
-            & (np.abs(np.mod(mid[:, None] - mid[None, :] + math.pi, TWO_PI) - math.pi) < tol)
-            & (np.abs(span[:, None] - span[None, :]) < tol)
-        )
-        # In order, a piece is dropped where an earlier kept one is the same piece
-        # of a coincident arc. Of many, one with no earlier same piece at all is
-        # kept without the loop (which then only decides the others).
-        if len(at) > FEW_SAME_PIECES:
-            earlier = np.tril(same, -1)
-            seen = ~earlier.any(axis=1)
-            for i in np.flatnonzero(~seen).tolist():
-                if (earlier[i, :i] & seen[:i]).any():
-                    drop[at[i]] = True
-                else:
-                    seen[i] = True
-            continue
-        seen = np.zeros(len(at), dtype=bool)
-        for i in range(len(at)):
-            if (same[i] & seen).any():
-                drop[at[i]] = True  # the same piece of a coincident arc
-            else:
-                seen[i] = True
+    drop = _same_arc_pieces(curves, coincident, pk, pa, pb, TANGENT_TOL * scale)
     return [
         Piece(curves[k], ta, tb)
         for k, ta, tb, d in zip(pk.tolist(), pa.tolist(), pb.tolist(), drop.tolist())
         if not d
     ]
+
+
+def _shared_cuts(
+    curves: Sequence[Curve], cuts: list[list[float]], members: dict[int, list[int]]
+) -> tuple[Array, IntArray]:
+    """Every cut of each circle's arcs mapped onto each of its arcs (where it lies on one).
+
+    ``members`` lists the arcs of each circle. Returns the new cuts and the
+    curve of each; the cuts of one circle are taken before any is added.
+    All arcs at once (the same floats as :func:`~ftws.meetings.arc_param` arc
+    by arc).
+    """
+    phis: list[Array] = []
+    arcs: list[IntArray] = []
+    for grouped in members.values():
+        angles = np.concatenate([np.array(cuts[k], dtype=float) for k in grouped])
+        phis.append(np.tile(angles, len(grouped)))
+        arcs.append(np.repeat(np.array(grouped, dtype=np.intp), len(angles)))
+    if not phis:
+        return np.empty(0), np.empty(0, dtype=np.intp)
+    phi = np.concatenate(phis)
+    arc = np.concatenate(arcs)
+    phi0 = np.array([_arc(c).phi0 if isinstance(c, Arc) else np.nan for c in curves])
+    span = np.array([_arc(c).span if isinstance(c, Arc) else np.nan for c in curves])
+    mapped = arc_param(phi, phi0[arc], span[arc])
+    found = np.isfinite(mapped)
+    return mapped[found], arc[found]
+
+
+def _same_arc_pieces(
+    curves: Sequence[Curve],
+    coincident: dict[int, int],
+    pk: IntArray,
+    pa: Array,
+    pb: Array,
+    same_circle: float,
+) -> npt.NDArray[np.bool_]:
+    """Which pieces (of curve ``pk`` from ``pa`` to ``pb``) to drop as copies on a coincident arc.
+
+    In order, a piece of an arc of a circle group is dropped where an earlier
+    kept piece of its group is the same piece (centres and radii within
+    ``same_circle``, middles and spans within :func:`_same_arc_piece`'s
+    angle). Every pair of pieces of one group is compared in one array step
+    (the floats of the pairwise test); only pieces with an earlier same piece
+    are then decided one by one.
+    """
+    drop = np.zeros(len(pk), dtype=bool)
+    if not coincident:
+        return drop
+    group_of = np.full(len(curves), -1)
+    for k, label in coincident.items():
+        group_of[k] = label
+    piece_group = group_of[pk]
+    at = np.flatnonzero(piece_group >= 0)
+    if len(at) < 2:
+        return drop
+    # The grouped pieces by group, in order within each; each group's block of pairs.
+    at = at[np.argsort(piece_group[at], kind="stable")]
+    grp = piece_group[at]
+    starts = np.flatnonzero(np.concatenate([[True], grp[1:] != grp[:-1]]))
+    sizes = np.diff(np.append(starts, len(at)))
+    # All (later, earlier) pairs of one group: block b has sizes[b]**2 entries.
+    sq = sizes * sizes
+    w = np.arange(int(sq.sum())) - np.repeat(np.cumsum(sq) - sq, sq)
+    m = np.repeat(sizes, sq)
+    base = np.repeat(starts, sq)
+    i, j = base + w // m, base + w % m
+    later = j < i
+    i, j = at[i[later]], at[j[later]]
+    cen = np.array([c.center if isinstance(c, Arc) else (np.nan, np.nan) for c in curves])
+    rad = np.array([c.radius if isinstance(c, Arc) else np.nan for c in curves])
+    ci, cj = pk[i], pk[j]
+    mid = 0.5 * (pa + pb)
+    span = pb - pa
+    tol = np.minimum(SAME_PIECE_ANGLE, SAME_PIECE_FRACTION * np.minimum(span[i], span[j]))
+    same = (
+        (np.abs(cen[ci, 0] - cen[cj, 0]) <= same_circle)
+        & (np.abs(cen[ci, 1] - cen[cj, 1]) <= same_circle)
+        & (np.abs(rad[ci] - rad[cj]) <= same_circle)
+        & (np.abs(np.mod(mid[i] - mid[j] + math.pi, TWO_PI) - math.pi) < tol)
+        & (np.abs(span[i] - span[j]) < tol)
+    )
+    # Piece i goes where one of its earlier same pieces stays (decided in order).
+    earlier: dict[int, list[int]] = {}
+    for a, b in zip(i[same].tolist(), j[same].tolist()):
+        earlier.setdefault(a, []).append(b)
+    for a in sorted(earlier):
+        if any(not drop[b] for b in earlier[a]):
+            drop[a] = True
+    return drop
+
+
+def _arc(curve: Curve) -> Arc:
+    """A curve known to be an arc (for the type checker)."""
+    assert isinstance(curve, Arc)
+    return curve
 
 
 def _pieces_from_few_cuts(

@@ -104,7 +104,6 @@ __all__ = [
     "REFINE_STEPS",
     "DENSE_PAIRS",
     "FEW_CUTS",
-    "FEW_SAME_PIECES",
     "CHORD_BLOCK",
     "BISECT_STEPS",
     "COPY_SAMPLES",
@@ -297,8 +296,6 @@ REFINE_STEPS = 5
 DENSE_PAIRS = 200
 #: Up to this many cuts in all, the split orders them in plain Python (same floats as arrays).
 FEW_CUTS = 400
-#: Up to this many pieces on one circle, a plain loop finds the same pieces (same answer).
-FEW_SAME_PIECES = 12
 #: Chords per block when pairing chords whose boxes overlap (self-crossing search).
 CHORD_BLOCK = 32
 #: Bisection steps locating a change of the two-sided test along a piece.

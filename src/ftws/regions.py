@@ -171,19 +171,23 @@ def _distance_to_polylines(points: Array, polys: Sequence[Array], within: float)
     nearer than ``within`` is measured.
     """
     near = np.full((len(points), len(polys)), np.inf)
-    sizes = np.array([len(p) - 1 for p in polys], dtype=np.intp)
-    if len(points) == 0 or not sizes.any():
+    # The polylines with segments; one with a vertex that is not finite has no
+    # box (shapely's distance was not asked for it): it stays far.
+    used = [k for k, p in enumerate(polys) if len(p) > 1 and np.isfinite(p).all()]
+    if len(points) == 0 or not used:
         return near
-    verts = np.concatenate(polys)
+    sizes = np.array([len(polys[k]) - 1 for k in used], dtype=np.intp)
+    verts = np.concatenate([polys[k] for k in used])
     last = np.cumsum(sizes + 1) - 1
     start = np.ones(len(verts), dtype=bool)
     start[last] = False  # segment k runs from vertex k to k + 1 within one polyline
     a = verts[start]
     b = verts[np.flatnonzero(start) + 1]
-    owner = np.repeat(np.arange(len(polys)), sizes)
-    if not np.isfinite(within):  # every segment
-        pi = np.repeat(np.arange(len(points)), len(a))
-        si = np.tile(np.arange(len(a)), len(points))
+    owner = np.repeat(np.array(used, dtype=np.intp), sizes)
+    if not np.isfinite(within):  # every segment (from every finite point)
+        finite = np.flatnonzero(np.isfinite(points).all(axis=1))
+        pi = np.repeat(finite, len(a))
+        si = np.tile(np.arange(len(a)), len(finite))
         np.minimum.at(near, (pi, owner[si]), _point_segment_distance(points[pi], a[si], b[si]))
         return near
     lo = np.minimum(a, b) - within

@@ -80,6 +80,25 @@ def test_reachability_changes_only_at_breakpoints(region: str, physical) -> None
             assert np.all(ok[inner] == good), (point, lo, hi, good)
 
 
+@pytest.mark.parametrize("region", ["W0", "W1", "W2", "W3"])
+def test_many_points_at_once_agree_with_each_point_alone(region: str) -> None:
+    """Enough points for the two-pass test (widest sub-interval first) give each one's verdict.
+
+    One point alone takes its samples in one pass (``lock_angle_report``:
+    some interval good for W0, every interval good for W_i).
+    """
+    robot = Robot.from_degrees(PAPER["links"], PAPER["artificial"], [(-170, 170)] * 3)
+    rng = np.random.default_rng(12)
+    points = rng.uniform(-robot.reach, robot.reach, (1500, 2))
+    together = region_contains(robot, region, points)
+    alone = []
+    for point in points[:300]:
+        verdicts = [good for _, _, good in lock_angle_report(robot, region, point)[0]]
+        alone.append(any(verdicts) if region == "W0" else all(verdicts))
+    assert together[:300].tolist() == alone
+    assert 0 < together.sum() < len(points)  # both verdicts occur
+
+
 def test_every_versus_some_lock_angle() -> None:
     """W0 needs some q1, W1 every lock angle: a free 1-1-1 arm shows the difference."""
     robot = Robot.from_degrees((1, 1, 1), FREE)

@@ -31,7 +31,7 @@ from . import validation as check
 from .kinematics import ik_2r
 from .names import FAILURE_TOLERANT, PRE_FAILURE, check_region_name, locked_joint
 from .robot import JointLimits, Robot
-from .tolerances import GOLDEN, TWO_PI
+from .tolerances import GOLDEN, ONE_PASS_SAMPLES, TWO_PI
 
 __all__ = [
     "locked_configurations",
@@ -261,20 +261,37 @@ def _quantified(
     pts = np.asarray(points, dtype=float).reshape(-1, 2)
     if len(pts) == 0:
         return np.zeros(0, dtype=bool)
-    _, _, valid, ok = _subintervals(links, pts, locked, interval, ranges)
+    lo, hi, valid = _subinterval_grid(links, pts, locked, interval, ranges)
+    if int(valid.sum()) <= ONE_PASS_SAMPLES:
+        ok = _feasible_where(links, pts, locked, interval, ranges, lo, hi, valid)
+        if every:
+            return np.all(ok | ~valid, axis=1)
+        return np.any(ok & valid, axis=1)
+    # Two passes: first each point's widest sub-interval, where a point is most
+    # often decided (for "every" where it fails, for "some" where it holds);
+    # then the other sub-intervals of the points still open. Each sample is the
+    # one of a single pass, so the answers are too.
+    n = len(pts)
+    rows = np.arange(n)
+    widest = np.where(valid, hi - lo, -1.0).argmax(axis=1)
+    first = np.zeros(valid.shape, dtype=bool)
+    first[rows, widest] = valid[rows, widest]
+    ok = _feasible_where(links, pts, locked, interval, ranges, lo, hi, first)
+    decided = (first & (ok != every)).any(axis=1)
+    rest = valid & ~first
+    rest[decided] = False
+    ok |= _feasible_where(links, pts, locked, interval, ranges, lo, hi, rest)
     if every:
-        return np.all(ok | ~valid, axis=1)
-    return np.any(ok & valid, axis=1)
+        return ~decided & np.all(ok | ~valid, axis=1)
+    return decided | np.any(ok & valid, axis=1)
 
 
-def _subintervals(
+def _subinterval_grid(
     links: Sequence[float], pts: Array, locked: int, interval: JointLimits, ranges: Ranges
-) -> tuple[Array, Array, BoolArray, BoolArray]:
+) -> tuple[Array, Array, BoolArray]:
     """Sub-intervals of ``interval`` between breakpoints, as offsets from its start.
 
-    Returns ``lo``, ``hi`` (N, M) offsets (radians), ``valid`` (N, M) and
-    ``ok`` (N, M): whether the held angle works throughout the sub-interval
-    (False where it is not valid).
+    Returns ``lo``, ``hi`` (N, M) offsets (radians) and ``valid`` (N, M).
     """
     span = interval.span
     # interval_offset of the breakpoints (NaN where there is none), inside (0, span).
@@ -288,16 +305,47 @@ def _subintervals(
     # Columns past the most breakpoints any point has are NaN everywhere: drop them.
     u = u[:, : max(2, int(np.isfinite(u).sum(axis=1).max()))]
     lo, hi = u[:, :-1], u[:, 1:]
-    valid = np.isfinite(lo) & np.isfinite(hi)
-    # Only the valid sub-intervals are sampled (a third to a half of the grid is
-    # NaN): their samples as one column, each with its point (the same
-    # operations on each element as on the whole grid).
-    rows = np.nonzero(valid)[0]
-    lo_v, hi_v = lo[valid], hi[valid]
-    theta = (interval.lower + (lo_v + GOLDEN * (hi_v - lo_v)))[:, None]
-    ok = np.zeros(valid.shape, dtype=bool)
-    ok[valid] = locked_feasible(links, pts[rows], locked, theta, ranges)[:, 0]
-    return lo, hi, valid, ok
+    return lo, hi, np.isfinite(lo) & np.isfinite(hi)
+
+
+def _feasible_where(
+    links: Sequence[float],
+    pts: Array,
+    locked: int,
+    interval: JointLimits,
+    ranges: Ranges,
+    lo: Array,
+    hi: Array,
+    where: BoolArray,
+) -> BoolArray:
+    """Whether the held angle works throughout each sub-interval ``where`` holds, (N, M).
+
+    Each is tested at one interior sample; False where ``where`` does not
+    hold. Only those sub-intervals are sampled (a third to a half of the grid
+    is NaN): their samples as one column, each with its point (the same
+    operations on each element as on the whole grid).
+    """
+    ok = np.zeros(where.shape, dtype=bool)
+    rows = np.nonzero(where)[0]
+    if len(rows) == 0:
+        return ok
+    lo_w, hi_w = lo[where], hi[where]
+    theta = (interval.lower + (lo_w + GOLDEN * (hi_w - lo_w)))[:, None]
+    ok[where] = locked_feasible(links, pts[rows], locked, theta, ranges)[:, 0]
+    return ok
+
+
+def _subintervals(
+    links: Sequence[float], pts: Array, locked: int, interval: JointLimits, ranges: Ranges
+) -> tuple[Array, Array, BoolArray, BoolArray]:
+    """Sub-intervals of ``interval`` between breakpoints, as offsets from its start.
+
+    Returns ``lo``, ``hi`` (N, M) offsets (radians), ``valid`` (N, M) and
+    ``ok`` (N, M): whether the held angle works throughout the sub-interval
+    (False where it is not valid).
+    """
+    lo, hi, valid = _subinterval_grid(links, pts, locked, interval, ranges)
+    return lo, hi, valid, _feasible_where(links, pts, locked, interval, ranges, lo, hi, valid)
 
 
 def lock_angle_report(

@@ -104,6 +104,7 @@ __all__ = [
     "REFINE_STEPS",
     "DENSE_PAIRS",
     "FEW_CUTS",
+    "ONE_PASS_SAMPLES",
     "CHORD_BLOCK",
     "BISECT_STEPS",
     "COPY_SAMPLES",
@@ -296,6 +297,8 @@ REFINE_STEPS = 5
 DENSE_PAIRS = 200
 #: Up to this many cuts in all, the split orders them in plain Python (same floats as arrays).
 FEW_CUTS = 400
+#: Up to this many held-angle samples, a membership test takes them in one pass (not two).
+ONE_PASS_SAMPLES = 1000
 #: Chords per block when pairing chords whose boxes overlap (self-crossing search).
 CHORD_BLOCK = 32
 #: Bisection steps locating a change of the two-sided test along a piece.

@@ -137,14 +137,17 @@ def _distance_to_curves(
         rad = np.array([a.radius for a in arc_list])
         phi0 = np.array([a.phi0 for a in arc_list])
         span = np.array([a.span for a in arc_list])
-        rel = points[:, None, :] - cen[None]
-        radial = np.abs(np.hypot(rel[..., 0], rel[..., 1]) - rad[None])
+        # Each point's distance from each distinct centre once (arcs of one family
+        # share theirs exactly): the same floats as from each arc's own centre.
+        ucen, centre_of = np.unique(cen, axis=0, return_inverse=True)
+        rho = np.hypot(points[:, 0, None] - ucen[None, :, 0], points[:, 1, None] - ucen[None, :, 1])
+        radial = np.abs(rho[:, centre_of.ravel()] - rad[None])
         # No point of an arc is nearer than its circle: only the pairs within reach
         # of the circle are measured (the angle, the ends), the others stay far.
         pi, ai = np.nonzero(radial <= within)
         near = np.full(radial.shape, np.inf)
         if len(pi):
-            d = rel[pi, ai]
+            d = points[pi] - cen[ai]
             on = interval_offset(np.arctan2(d[:, 1], d[:, 0]), phi0[ai]) <= span[ai]
             ends = []
             for t in (phi0[ai], phi0[ai] + span[ai]):

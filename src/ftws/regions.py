@@ -139,9 +139,11 @@ def _distance_to_curves(
         span = np.array([a.span for a in arc_list])
         # Each point's distance from each distinct centre once (arcs of one family
         # share theirs exactly): the same floats as from each arc's own centre.
-        ucen, centre_of = np.unique(cen, axis=0, return_inverse=True)
+        index: dict[tuple[float, float], int] = {}
+        centre_of = [index.setdefault(c, len(index)) for c in map(tuple, cen.tolist())]
+        ucen = np.array(list(index))
         rho = np.hypot(points[:, 0, None] - ucen[None, :, 0], points[:, 1, None] - ucen[None, :, 1])
-        radial = np.abs(rho[:, centre_of.ravel()] - rad[None])
+        radial = np.abs(rho[:, centre_of] - rad[None])
         # No point of an arc is nearer than its circle: only the pairs within reach
         # of the circle are measured (the angle, the ends), the others stay far.
         pi, ai = np.nonzero(radial <= within)

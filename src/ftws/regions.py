@@ -121,66 +121,77 @@ class Region:
     key: Hashable = None
 
 
-def _distance_to_curves(
-    points: Array, curves: Sequence[Curve], scale: float, within: float = np.inf
-) -> Array:
-    """Distance from each point to each curve, shape (N, C) (arcs exactly, others by polyline).
+def _curve_distances(
+    curves: Sequence[Curve], scale: float, within: float = np.inf
+) -> Callable[[Array], Array]:
+    """Distance from points to each curve, (N, 2) to (N, C), as a function of the points.
 
+    Arcs exactly, the others by their polylines (within SIDE_POLYLINE_ERROR).
     Distances beyond ``within`` may come back as infinity (the circle of an
-    arc, or the box of another curve's polyline, is farther than that).
+    arc, or the box of another curve's polyline, is farther than that). What
+    depends on the curves alone (the arcs' arrays and distinct centres,
+    the polylines' segment grid) is made once, for calls on many point sets
+    (the bisection steps of :func:`split_where_tests_change`).
     """
-    out = np.empty((len(points), len(curves)))
     arcs = [k for k, c in enumerate(curves) if isinstance(c, Arc)]
-    if arcs:
-        arc_list = [c for c in curves if isinstance(c, Arc)]  # in the order of arcs
-        cen = np.array([a.center for a in arc_list])
-        rad = np.array([a.radius for a in arc_list])
-        phi0 = np.array([a.phi0 for a in arc_list])
-        span = np.array([a.span for a in arc_list])
-        # Each point's distance from each distinct centre once (arcs of one family
-        # share theirs exactly): the same floats as from each arc's own centre.
-        index: dict[tuple[float, float], int] = {}
-        centre_of = [index.setdefault(c, len(index)) for c in map(tuple, cen.tolist())]
-        ucen = np.array(list(index))
-        rho = np.hypot(points[:, 0, None] - ucen[None, :, 0], points[:, 1, None] - ucen[None, :, 1])
-        radial = np.abs(rho[:, centre_of] - rad[None])
-        # No point of an arc is nearer than its circle: only the pairs within reach
-        # of the circle are measured (the angle, the ends), the others stay far.
-        pi, ai = np.nonzero(radial <= within)
-        near = np.full(radial.shape, np.inf)
-        if len(pi):
-            d = points[pi] - cen[ai]
-            on = interval_offset(np.arctan2(d[:, 1], d[:, 0]), phi0[ai]) <= span[ai]
-            ends = []
-            for t in (phi0[ai], phi0[ai] + span[ai]):
-                ex = points[pi, 0] - (cen[ai, 0] + rad[ai] * np.cos(t))
-                ey = points[pi, 1] - (cen[ai, 1] + rad[ai] * np.sin(t))
-                ends.append(np.hypot(ex, ey))
-            near[pi, ai] = np.where(on, radial[pi, ai], np.minimum(ends[0], ends[1]))
-        out[:, arcs] = near
+    arc_list = [c for c in curves if isinstance(c, Arc)]  # in the order of arcs
+    cen = np.array([a.center for a in arc_list]).reshape(-1, 2)
+    rad = np.array([a.radius for a in arc_list])
+    phi0 = np.array([a.phi0 for a in arc_list])
+    span = np.array([a.span for a in arc_list])
+    # Each point's distance from each distinct centre once (arcs of one family
+    # share theirs exactly): the same floats as from each arc's own centre.
+    index: dict[tuple[float, float], int] = {}
+    centre_of = [index.setdefault(c, len(index)) for c in map(tuple, cen.tolist())]
+    ucen = np.array(list(index)).reshape(-1, 2)
     others = [k for k, c in enumerate(curves) if not isinstance(c, Arc)]
-    if others:
-        polys = [curves[k].coarse(SIDE_POLYLINE_ERROR * scale)[1] for k in others]
-        out[:, others] = _distance_to_polylines(points, polys, within)
-    return out
+    polys = [curves[k].coarse(SIDE_POLYLINE_ERROR * scale)[1] for k in others]
+    polylines = _polyline_distances(polys, within) if others else None
+
+    def distances(points: Array) -> Array:
+        out = np.empty((len(points), len(curves)))
+        if arcs:
+            rho = np.hypot(
+                points[:, 0, None] - ucen[None, :, 0], points[:, 1, None] - ucen[None, :, 1]
+            )
+            radial = np.abs(rho[:, centre_of] - rad[None])
+            # No point of an arc is nearer than its circle: only the pairs within
+            # reach of the circle are measured (the angle, the ends), the others
+            # stay far.
+            pi, ai = np.nonzero(radial <= within)
+            near = np.full(radial.shape, np.inf)
+            if len(pi):
+                d = points[pi] - cen[ai]
+                on = interval_offset(np.arctan2(d[:, 1], d[:, 0]), phi0[ai]) <= span[ai]
+                ends = []
+                for t in (phi0[ai], phi0[ai] + span[ai]):
+                    ex = points[pi, 0] - (cen[ai, 0] + rad[ai] * np.cos(t))
+                    ey = points[pi, 1] - (cen[ai, 1] + rad[ai] * np.sin(t))
+                    ends.append(np.hypot(ex, ey))
+                near[pi, ai] = np.where(on, radial[pi, ai], np.minimum(ends[0], ends[1]))
+            out[:, arcs] = near
+        if polylines is not None:
+            out[:, others] = polylines(points)
+        return out
+
+    return distances
 
 
-def _distance_to_polylines(points: Array, polys: Sequence[Array], within: float) -> Array:
-    """Distance from each point to each polyline, shape (N, P); beyond ``within`` maybe infinity.
+def _polyline_distances(polys: Sequence[Array], within: float) -> Callable[[Array], Array]:
+    """Distance from points to each polyline, (N, 2) to (N, P); beyond ``within`` maybe infinity.
 
     Only the segments whose box, grown by ``within``, holds the point are
     measured (found through a grid of cells as large as the largest grown
-    box: a segment lies in at most 2 x 2 cells, a point in one), each with
-    GEOS's point-to-segment distance (the floats of ``shapely.distance``); a
-    polyline's distance is the least over its segments, and every segment
-    nearer than ``within`` is measured.
+    box, made once: a segment lies in at most 2 x 2 cells, a point in one),
+    each with GEOS's point-to-segment distance (the floats of
+    ``shapely.distance``); a polyline's distance is the least over its
+    segments, and every segment nearer than ``within`` is measured.
     """
-    near = np.full((len(points), len(polys)), np.inf)
     # The polylines with segments; one with a vertex that is not finite has no
     # box (shapely's distance was not asked for it): it stays far.
     used = [k for k, p in enumerate(polys) if len(p) > 1 and np.isfinite(p).all()]
-    if len(points) == 0 or not used:
-        return near
+    if not used:
+        return lambda points: np.full((len(points), len(polys)), np.inf)
     sizes = np.array([len(polys[k]) - 1 for k in used], dtype=np.intp)
     verts = np.concatenate([polys[k] for k in used])
     last = np.cumsum(sizes + 1) - 1
@@ -190,11 +201,17 @@ def _distance_to_polylines(points: Array, polys: Sequence[Array], within: float)
     b = verts[np.flatnonzero(start) + 1]
     owner = np.repeat(np.array(used, dtype=np.intp), sizes)
     if not np.isfinite(within):  # every segment (from every finite point)
-        finite = np.flatnonzero(np.isfinite(points).all(axis=1))
-        pi = np.repeat(finite, len(a))
-        si = np.tile(np.arange(len(a)), len(finite))
-        np.minimum.at(near, (pi, owner[si]), _point_segment_distance(points[pi], a[si], b[si]))
-        return near
+
+        def every_segment(points: Array) -> Array:
+            near = np.full((len(points), len(polys)), np.inf)
+            finite = np.flatnonzero(np.isfinite(points).all(axis=1))
+            pi = np.repeat(finite, len(a))
+            si = np.tile(np.arange(len(a)), len(finite))
+            d = _point_segment_distance(points[pi], a[si], b[si])
+            np.minimum.at(near, (pi, owner[si]), d)
+            return near
+
+        return every_segment
     lo = np.minimum(a, b) - within
     hi = np.maximum(a, b) + within
     origin = lo.min(axis=0)
@@ -216,26 +233,34 @@ def _distance_to_polylines(points: Array, polys: Sequence[Array], within: float)
     seg = np.concatenate(segs)
     order = np.argsort(key, kind="stable")
     key, seg = key[order], seg[order]
-    with np.errstate(invalid="ignore"):  # a point that is not finite is in no cell
-        pc = np.floor((points - origin) / cell)
-        inside = np.all((pc >= 0) & (pc < [float(c1[:, 0].max()) + 1, rows - 1]), axis=1)
-        pk = np.where(inside, pc[:, 0] * rows + pc[:, 1], -1).astype(np.intp)
-    first = np.searchsorted(key, pk, side="left")
-    count = np.searchsorted(key, pk, side="right") - first
-    count[~inside] = 0
-    total = int(count.sum())
-    if total == 0:
+    top = [float(c1[:, 0].max()) + 1, rows - 1]
+
+    def distances(points: Array) -> Array:
+        near = np.full((len(points), len(polys)), np.inf)
+        if len(points) == 0:
+            return near
+        with np.errstate(invalid="ignore"):  # a point that is not finite is in no cell
+            pc = np.floor((points - origin) / cell)
+            inside = np.all((pc >= 0) & (pc < top), axis=1)
+            pk = np.where(inside, pc[:, 0] * rows + pc[:, 1], -1).astype(np.intp)
+        first = np.searchsorted(key, pk, side="left")
+        count = np.searchsorted(key, pk, side="right") - first
+        count[~inside] = 0
+        total = int(count.sum())
+        if total == 0:
+            return near
+        pi = np.repeat(np.arange(len(points)), count)
+        # The segments of each point's cell: runs first[k] .. first[k] + count[k] of seg.
+        run = np.arange(total) - np.repeat(np.cumsum(count) - count, count)
+        si = seg[run + np.repeat(first, count)]
+        p = points[pi]
+        held = np.all((p >= lo[si]) & (p <= hi[si]), axis=1)
+        pi, si, p = pi[held], si[held], p[held]
+        d = _point_segment_distance(p, a[si], b[si])
+        np.minimum.at(near, (pi, owner[si]), d)
         return near
-    pi = np.repeat(np.arange(len(points)), count)
-    # The segments of each point's cell: runs first[k] .. first[k] + count[k] of seg.
-    run = np.arange(total) - np.repeat(np.cumsum(count) - count, count)
-    si = seg[run + np.repeat(first, count)]
-    p = points[pi]
-    held = np.all((p >= lo[si]) & (p <= hi[si]), axis=1)
-    pi, si, p = pi[held], si[held], p[held]
-    d = _point_segment_distance(p, a[si], b[si])
-    np.minimum.at(near, (pi, owner[si]), d)
-    return near
+
+    return distances
 
 
 def _point_segment_distance(p: Array, a: Array, b: Array) -> Array:
@@ -265,12 +290,14 @@ def _side_tests(
     curves: Sequence[Curve],
     membership: Membership,
     scale: float,
+    distances: Callable[[Array], Array] | None = None,
 ) -> tuple[npt.NDArray[np.bool_], npt.NDArray[np.bool_], Array]:
     """Membership just left and right of ``curves_of[k]`` at parameter ``t[k]``.
 
     The offset is a fraction of the distance to the nearest other curve,
     clipped to ``[EPS_MIN, EPS_MAX] * scale``. Returns ``(in_left, in_right,
-    tangent_norm)``.
+    tangent_norm)``. ``distances`` is :func:`_side_distances` of ``curves``
+    where made already.
     """
     n = len(t)
     mid = np.empty((n, 2))
@@ -290,8 +317,9 @@ def _side_tests(
         )
     norm = np.hypot(tan[:, 0], tan[:, 1])
     normal = np.stack([-tan[:, 1], tan[:, 0]], axis=-1) / np.where(norm > 0, norm, 1.0)[:, None]
-    # Only distances below EPS_MAX / EPS_FRACTION change an offset (it is clipped).
-    dist = _distance_to_curves(mid, curves, scale, 2.0 * EPS_MAX * scale / EPS_FRACTION)
+    if distances is None:
+        distances = _side_distances(curves, scale)
+    dist = distances(mid)
     # The piece's own curve, and any lying on top of it: closer than the smallest
     # offset allows to stay on this side of (EPS_MIN / EPS_FRACTION), the two are
     # one boundary (nearly coincident circles from limits 1e-7 degrees apart).
@@ -318,6 +346,14 @@ def _side_tests(
     eps = np.clip(EPS_FRACTION * nearest, EPS_MIN * scale, EPS_MAX * scale)
     inside = membership(np.concatenate([mid + eps[:, None] * normal, mid - eps[:, None] * normal]))
     return inside[:n], inside[n:], norm
+
+
+def _side_distances(curves: Sequence[Curve], scale: float) -> Callable[[Array], Array]:
+    """The distances :func:`_side_tests` takes its offsets from, as a function of the points.
+
+    Only distances below EPS_MAX / EPS_FRACTION change an offset (it is clipped).
+    """
+    return _curve_distances(curves, scale, 2.0 * EPS_MAX * scale / EPS_FRACTION)
 
 
 def _param(curve: Curve) -> ParamCurve:
@@ -562,7 +598,8 @@ def split_where_tests_change(
     tb = np.array([p.tb for p in pieces])
     t = (ta[:, None] + frac[None] * (tb - ta)[:, None]).ravel()
     owner = [p.curve for p in pieces for _ in range(samples)]
-    left, right, _ = _side_tests(owner, t, curves, membership, scale)
+    distances = _side_distances(curves, scale)  # for every step below
+    left, right, _ = _side_tests(owner, t, curves, membership, scale, distances)
     code = (left.astype(np.int8) * 2 + right.astype(np.int8)).reshape(len(pieces), samples)
     changes = np.argwhere(code[:, 1:] != code[:, :-1])
     if len(changes) == 0:
@@ -574,7 +611,7 @@ def split_where_tests_change(
     change_curves = [pieces[k].curve for k in k_idx]
     for _ in range(BISECT_STEPS):
         m = 0.5 * (lo + hi)
-        left, right, _ = _side_tests(change_curves, m, curves, membership, scale)
+        left, right, _ = _side_tests(change_curves, m, curves, membership, scale, distances)
         same = (left.astype(np.int8) * 2 + right.astype(np.int8)) == code_lo
         lo = np.where(same, m, lo)
         hi = np.where(same, hi, m)

@@ -122,13 +122,13 @@ class Region:
 
 
 def _curve_distances(
-    curves: Sequence[Curve], scale: float, within: float = np.inf
+    curves: Sequence[Curve], scale: float, within: float
 ) -> Callable[[Array], Array]:
     """Distance from points to each curve, (N, 2) to (N, C), as a function of the points.
 
     Arcs exactly, the others by their polylines (within SIDE_POLYLINE_ERROR).
-    Distances beyond ``within`` may come back as infinity (the circle of an
-    arc, or the box of another curve's polyline, is farther than that). What
+    Distances beyond ``within`` (finite) may come back as infinity (the circle
+    of an arc, or the segments of another curve's polyline, are farther). What
     depends on the curves alone (the arcs' arrays and distinct centres,
     the polylines' segment grid) is made once, for calls on many point sets
     (the bisection steps of :func:`split_where_tests_change`).
@@ -180,6 +180,7 @@ def _curve_distances(
 def _polyline_distances(polys: Sequence[Array], within: float) -> Callable[[Array], Array]:
     """Distance from points to each polyline, (N, 2) to (N, P); beyond ``within`` maybe infinity.
 
+    ``within`` is finite.
     Only the segments whose box, grown by ``within``, holds the point are
     measured (found through a grid of cells as large as the largest grown
     box, made once: a segment lies in at most 2 x 2 cells, a point in one),
@@ -200,18 +201,6 @@ def _polyline_distances(polys: Sequence[Array], within: float) -> Callable[[Arra
     a = verts[start]
     b = verts[np.flatnonzero(start) + 1]
     owner = np.repeat(np.array(used, dtype=np.intp), sizes)
-    if not np.isfinite(within):  # every segment (from every finite point)
-
-        def every_segment(points: Array) -> Array:
-            near = np.full((len(points), len(polys)), np.inf)
-            finite = np.flatnonzero(np.isfinite(points).all(axis=1))
-            pi = np.repeat(finite, len(a))
-            si = np.tile(np.arange(len(a)), len(finite))
-            d = _point_segment_distance(points[pi], a[si], b[si])
-            np.minimum.at(near, (pi, owner[si]), d)
-            return near
-
-        return every_segment
     lo = np.minimum(a, b) - within
     hi = np.maximum(a, b) + within
     origin = lo.min(axis=0)

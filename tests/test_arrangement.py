@@ -117,6 +117,40 @@ def test_coincident_arcs_share_their_cuts_and_pieces() -> None:
     assert sum(p.tb - p.ta for p in pieces) == pytest.approx(3 * math.pi / 2, abs=1e-12)
 
 
+def test_many_coincident_arcs_split_as_in_plain_python(monkeypatch) -> None:
+    """Past FEW_CUTS the split runs on arrays: the same pieces as its plain-Python twin.
+
+    Twenty arcs of one circle overlapping each other (and ten of a concentric
+    one, crossed by six circles): every circle's cuts are shared by its arcs
+    and each shared piece is kept once, by both.
+    """
+    import ftws.arrangement as arrangement
+
+    rng = np.random.default_rng(4)
+    widths = rng.uniform(0, 3, (30, 2))
+    arcs = [circle(0, 0, 1.0, s, w) for s, w in widths[:20]]
+    arcs += [circle(0, 0, 1.5, s, w) for s, w in widths[20:]]
+    crossing = [circle(math.cos(a), math.sin(a), 0.9) for a in np.linspace(0, 5, 6)]
+    curves = arcs + crossing
+
+    def plain(*args: object) -> list[Piece]:
+        raise AssertionError("the plain-Python split ran")
+
+    monkeypatch.setattr(arrangement, "_pieces_from_few_cuts", plain)
+    array_pieces = split_into_pieces(curves, SCALE)
+    monkeypatch.undo()
+    monkeypatch.setattr(arrangement, "FEW_CUTS", 10**9)
+    plain_pieces = split_into_pieces(curves, SCALE)
+    assert [(id(p.curve), p.ta, p.tb) for p in array_pieces] == [
+        (id(p.curve), p.ta, p.tb) for p in plain_pieces
+    ]
+    # The twenty arcs of the unit circle span 30 rad together; their pieces, each
+    # kept once, cover the circle at most once (1e-9: rounding of the cuts).
+    assert sum(w for _, w in widths[:20]) > 4 * math.pi
+    first = {id(a) for a in arcs[:20]}
+    assert sum(p.tb - p.ta for p in array_pieces if id(p.curve) in first) <= 2 * math.pi + 1e-9
+
+
 def test_arc_ending_tangentially_on_an_arc_cuts_it_at_that_end() -> None:
     """An arc that starts on the unit circle nearly tangent to it (1e-8 rad apart).
 

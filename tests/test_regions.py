@@ -270,3 +270,34 @@ def test_a_gap_in_the_boundary_does_not_move_the_area_with_the_origin() -> None:
     region = build_region("disc", [upper, lower], disc, scale=4.0, max_error=1e-4)
     assert region.exact_area
     assert region.area == pytest.approx(math.pi, abs=1e-14)
+
+
+def test_side_test_distances_are_shapelys_within_reach() -> None:
+    """The side offsets' distances to polylines: shapely.distance's floats wherever within reach.
+
+    Random polylines (a long segment among short ones, a repeated vertex, one
+    polyline with a NaN vertex, which stays infinitely far) and points near
+    them: every distance up to the reach is GEOS's to the last bit; beyond it
+    a distance may be infinity, never a smaller number.
+    """
+    from ftws.regions import _polyline_distances
+
+    rng = np.random.default_rng(9)
+    walks = [rng.normal(0, 0.01, (40, 2)) for _ in range(6)]
+    polys = [np.cumsum(w, axis=0) + rng.uniform(-1, 1, 2) for w in walks]
+    polys.append(np.array([[-1.0, -1.0], [1.0, 1.0], [1.0, 1.0], [1.0, 0.99]]))
+    finite = list(polys)
+    polys.append(np.array([[0.0, 0.0], [np.nan, 0.5], [0.5, 0.5]]))
+    verts = np.concatenate(finite)
+    points = np.concatenate([verts + rng.normal(0, 0.02, verts.shape), [[np.nan, 0.0]]])
+    within = 0.02
+    got = _polyline_distances(polys, within)(points)
+    owner = np.repeat(np.arange(len(finite)), [len(p) for p in finite])
+    lines = shapely.linestrings(verts, indices=owner)
+    with np.errstate(invalid="ignore"):
+        want = shapely.distance(shapely.points(points)[:, None], lines[None, :])
+    near = want <= within
+    assert 0 < near.sum() < near.size  # both kinds occur
+    assert np.array_equal(got[:, :-1][near], want[near])  # bit for bit
+    assert np.all(got[:, :-1][~near & np.isfinite(want)] > within)
+    assert np.all(np.isinf(got[:, -1])) and np.all(np.isinf(got[-1]))

@@ -162,6 +162,15 @@ REGRESSIONS = {
         ),
         failures=(1, 2, 3),
     ),
+    # l1 ~ l2 and q2 near -180 deg: nJ2 = 0's pinned q3 sweeps its 56-degree gap within
+    # 0.011 rad of q2, between two of the 181 run samples; W2's curves were NaN inside
+    # their runs and GEOS raised (found by bench_compute's _random_physical, seed 123)
+    "fast-sweeping pinned joint": Robot.from_degrees(
+        [0.957041453811547, 0.9657021479575707, 1.974067100177706],
+        [(-152.32, -31.28), (-337.07, -109.90), (-227.94, -157.87)],
+        [(-158.58, 158.58), (-344.47, -5.84), (-312.19, -8.42)],
+        [3],
+    ),
 }
 
 

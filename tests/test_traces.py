@@ -127,3 +127,27 @@ def test_every_family_pickles_and_evaluates_the_same_after() -> None:
             member = rng.integers(0, len(signs), 300)
             assert np.array_equal(_bits(again(t, member)), _bits(family(t, member)))
     assert kinds == {"_CornerFamily", "_Remade"}  # both kinds were pickled
+
+
+def test_a_pinned_joint_sweeping_its_gap_between_run_samples_splits_the_run() -> None:
+    # l1 ~ l2 and q2 near -180 deg: nJ2 = 0 pins q3 = atan2(-l1 sin q2, l2 + l1 cos q2),
+    # which sweeps q3's 56-degree gap within 0.011 rad of q2, less than the 0.022 rad
+    # between two of the 181 run samples. Each run must be defined everywhere inside.
+    from ftws.boundaries import candidates
+    from ftws.curves import ParamCurve
+
+    robot = Robot.from_degrees(
+        [0.957041453811547, 0.9657021479575707, 1.974067100177706],
+        [(-152.32, -31.28), (-337.07, -109.90), (-227.94, -157.87)],
+        [(-158.58, 158.58), (-344.47, -5.84), (-312.19, -8.42)],
+        [3],
+    )
+    curves = [c for c in candidates(robot, "W2") if isinstance(c, ParamCurve)]
+    families = {c.family for c in curves}
+    assert {"W2:nJ2=0,q1=b", "W2:corner q1=b,q3=b"} <= families
+    # The runs now end at the gap near q2 = -pi (both sides of it are runs).
+    ends = sorted(t for c in curves if c.family == "W2:nJ2=0,q1=b" for t in (c.t0, c.t1))
+    assert any(-3.15 < t < -3.13 for t in ends)
+    for c in curves:
+        t = np.linspace(c.t0, c.t1, 100_001)
+        assert np.isfinite(c.point(t)).all(), c.family

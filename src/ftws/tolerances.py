@@ -66,6 +66,7 @@ __all__ = [
     "MIN_SAMPLE_STEP",
     "PIN_TOL",
     "MAX_TURN",
+    "RUN_MAX_STEP",
     "AT_LIMIT",
     "MAX_JOINT_STEP",
     "MIN_JOINT_STEP",
@@ -111,6 +112,8 @@ __all__ = [
     "COPY_BISECT_STEPS",
     "ZERO_END_SAMPLES",
     "RUN_SAMPLES",
+    "RUN_MAX_SPLIT",
+    "RUN_REFINE_ROUNDS",
     "VALID_BISECT_STEPS",
     "SECTIONS",
     "REFINE_MEETING_ITERS",
@@ -220,6 +223,10 @@ PIN_TOL = 1e-6
 MAX_TURN = 0.5
 #: A joint this close to an end of its interval counts as on it (IK follow).
 AT_LIMIT = 1e-12
+#: Largest joint step between two samples locating where a non-circular family is
+#: defined: a member turning a joint faster is sampled more finely there, so that
+#: it cannot step over a joint's gap (a range's complement) unseen.
+RUN_MAX_STEP = 0.1
 #: Largest joint step of one IK iteration.
 MAX_JOINT_STEP = 0.3
 #: An IK step below this has converged.
@@ -311,6 +318,10 @@ COPY_BISECT_STEPS = 48
 ZERO_END_SAMPLES = 16
 #: Samples locating the runs where a non-circular candidate family is defined.
 RUN_SAMPLES = 181
+#: Most samples added in one gap between two of them, per round (see RUN_MAX_STEP).
+RUN_MAX_SPLIT = 64
+#: Rounds of that refinement.
+RUN_REFINE_ROUNDS = 3
 #: Precision (in bisection steps, bits) locating the end of such a run.
 VALID_BISECT_STEPS = 60
 #: Points per bracket and step of a multi-section search (each step narrows it 16 times).

@@ -38,7 +38,16 @@ from .curves import FamilyFunction, FamilyMember, KinematicFamily, ParamCurve
 from .kinematics import forward_kinematics
 from .robot import JointLimits
 from .searches import section_search
-from .tolerances import MERGE_TOL, RUN_SAMPLES, TANGENT_TOL, TWO_PI, VALID_BISECT_STEPS
+from .tolerances import (
+    MERGE_TOL,
+    RUN_MAX_SPLIT,
+    RUN_MAX_STEP,
+    RUN_REFINE_ROUNDS,
+    RUN_SAMPLES,
+    TANGENT_TOL,
+    TWO_PI,
+    VALID_BISECT_STEPS,
+)
 
 __all__ = ["corner_family", "family_runs", "null_q1_curves"]
 
@@ -644,6 +653,36 @@ class _NullQ1Family(KinematicFamily):
         return out
 
 
+def _run_samples(family: FamilyFunction, n: int, ts: Array) -> tuple[Array, npt.NDArray[np.bool_]]:
+    """Where each of the ``n`` members of ``family`` is defined, sampled at ``ts`` and finer.
+
+    Between two samples where a member turns a joint by more than
+    :data:`RUN_MAX_STEP` (near a singular configuration a pinned joint can
+    sweep a radian within a hundredth of one of the lock angle), samples are
+    added so that no joint's gap is stepped over unseen (up to
+    :data:`RUN_MAX_SPLIT` per gap and round, :data:`RUN_REFINE_ROUNDS`
+    rounds). Returns the samples (sorted; ``ts`` itself where nothing turns
+    that fast) and, per member and sample, whether it is defined.
+    """
+    for round_ in range(RUN_REFINE_ROUNDS + 1):
+        samples = len(ts)
+        q = family(np.tile(ts, n), np.repeat(np.arange(n), samples)).reshape(n, samples, -1)
+        valid = np.all(np.isfinite(q), axis=-1)
+        if round_ == RUN_REFINE_ROUNDS or samples < 2:
+            break
+        step = np.diff(q, axis=1)
+        step = np.abs((step + _PI) % TWO_PI - _PI)  # the shorter way round
+        # Largest step of any member and joint in each gap (a NaN end: nothing to compare).
+        jump = np.max(np.where(np.isnan(step), 0.0, step), axis=(0, 2))
+        fast = np.flatnonzero(jump > RUN_MAX_STEP)
+        if not len(fast):
+            break
+        pieces = np.minimum(np.ceil(jump[fast] / RUN_MAX_STEP), RUN_MAX_SPLIT).astype(np.intp)
+        added = [np.linspace(ts[g], ts[g + 1], k + 1)[1:-1] for g, k in zip(fast.tolist(), pieces)]
+        ts = np.sort(np.concatenate([ts, *added]))
+    return ts, valid
+
+
 def family_runs(
     family: FamilyFunction,
     fams: Sequence[str],
@@ -670,10 +709,8 @@ def family_runs(
     )
     scale = float(sum(lengths))
     n = len(fams)
-    ts = np.linspace(t0, t1, samples)
-    tt = np.tile(ts, n)
-    owner = np.repeat(np.arange(n), samples)
-    valid = np.all(np.isfinite(family(tt, owner)), axis=-1).reshape(n, samples)
+    ts, valid = _run_samples(family, n, np.linspace(t0, t1, samples))
+    samples = len(ts)
     # Runs of valid samples, per member: starts where valid begins, stops where it ends.
     padded = np.zeros((n, samples + 2), dtype=np.int8)
     padded[:, 1:-1] = valid

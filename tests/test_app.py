@@ -298,12 +298,20 @@ def test_a_session_with_a_frame_process_shows_what_the_worker_thread_computes() 
         while not lane.ready() and time.monotonic() < deadline:
             time.sleep(0.05)
         assert lane.ready() and session.worker.wait_idle(30.0)
-        for half in (140.0, 120.0, 100.0, 80.0):  # a drag faster than a frame
+        # A drag faster than a frame (40-60 ms each, uncached: other tests may have
+        # computed these designs in this process): once the thread computes the
+        # first, the next requests go to the process.
+        ftws.workspace.clear_cache()
+        session.set_artificial(3, (-137.5, 137.5))
+        deadline = time.monotonic() + 10.0
+        while not session.worker._lane_busy[0] and time.monotonic() < deadline:
+            time.sleep(0.0005)
+        for half in (121.5, 103.5, 87.5):
             session.set_artificial(3, (-half, half))
         assert session.worker.wait_idle(60.0)
         assert lane.frames >= 1 and lane.local_frames == 0  # the second lane was used
         frame = session.frame
-        assert frame is not None and frame.design.artificial[2] == (-80.0, 80.0)
+        assert frame is not None and frame.design.artificial[2] == (-87.5, 87.5)
         here = gs.build_frame(gs.UpdateRequest(frame.design))
         for name in frame.layers:
             assert frame.workspace.area(name) == here.workspace.area(name)

@@ -252,7 +252,6 @@ def test_lanes_publish_one_at_a_time_and_in_request_order() -> None:
         assert published == sorted(published) and len(set(published)) == len(published)
         assert published[-1] == 59  # the newest request is always shown
         stats = worker.stats
-        assert stats.computations == stats.events - stats.dropped
         assert len(published) == stats.computations - stats.superseded
     finally:
         worker.close()

@@ -133,8 +133,8 @@ class ChildProcess:
                 if not self._closed:
                     try:
                         self._connection()
-                    except ChildDied:
-                        pass  # closed while starting, or broken: the next call says so
+                    except Exception:  # noqa: BLE001 - closed while starting, or cannot start
+                        pass  # (e.g. spawn refused): the next call says so
 
         threading.Thread(target=start, name=f"{self._name}-start", daemon=True).start()
 

@@ -157,6 +157,7 @@ def bench_viser(
             super()._publish(frame)
             self.frames.append((frame.engine_s, frame.compute_s, frame.tolerance_s))
 
+    gs.warm_engine_imports()  # as ftws-gui does at its start
     server = viser.ViserServer(host="127.0.0.1", port=_free_port(), verbose=False)
     top = _a3_top(design)
     base = design.links[1]

@@ -56,7 +56,7 @@ from .gui.design import (
     with_physical,
 )
 from .gui.design_file import design_from_json
-from .gui.frame import Frame, UpdateRequest, build_frame
+from .gui.frame import Frame, UpdateRequest, build_frame, warm_engine_imports
 from .gui.frame_process import DEFAULT_FRAME_PROCESSES, FrameProcess
 from .gui.layers import LayerCache
 from .gui.layout import FOV_RAD, camera_view, needs_refit, plane_edge, plane_point
@@ -694,6 +694,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     server, _sessions = make_server(
         args.host, args.port, design, frame_processes=args.frame_processes
     )
+    # The engine's lazy imports, once now rather than in the middle of a drag.
+    threading.Thread(target=warm_engine_imports, name="ftws-warm-imports", daemon=True).start()
     print(f"ftws-gui running at http://{args.host}:{server.get_port()}", flush=True)
     try:
         while True:

@@ -92,6 +92,7 @@ from .frame import (
     arm_points,
     build_frame,
     frame_from_workspace,
+    warm_engine_imports,
 )
 from .frame_process import DEFAULT_FRAME_PROCESSES, FrameProcess, frame_body
 from .inspection import (
@@ -606,6 +607,7 @@ __all__ = [
     "verdict_heading",
     "verdict_markdown",
     "VIEWS",
+    "warm_engine_imports",
     "WF_COLOR",
     "what_if_path",
     "with_artificial",

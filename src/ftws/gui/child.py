@@ -35,8 +35,10 @@ class ChildDied(RuntimeError):
     """The process ended before it replied (it is started again on the next call)."""
 
 
-def _child_main(body: Callable[[Any], None], conn: Any) -> None:
-    """Body of every child process: say hello once imported, then run ``body``."""
+def _child_main(body: Callable[[Any], None], prepare: Callable[[], None] | None, conn: Any) -> None:
+    """Body of every child process: ``prepare()``, say hello, then run ``body``."""
+    if prepare is not None:
+        prepare()
     conn.send(_HELLO)
     body(conn)
 
@@ -72,6 +74,9 @@ class ChildProcess:
     label : str, optional
         What the process does, for messages ("the {label} process stopped
         unexpectedly"); ``name`` by default.
+    prepare : callable, optional
+        Module-level function the process runs once before it is ready (e.g.
+        imports its first message would otherwise wait for).
 
     Attributes
     ----------
@@ -87,8 +92,15 @@ class ChildProcess:
     >>> child.close()
     """
 
-    def __init__(self, body: Callable[[Any], None], name: str, label: str | None = None) -> None:
+    def __init__(
+        self,
+        body: Callable[[Any], None],
+        name: str,
+        label: str | None = None,
+        prepare: Callable[[], None] | None = None,
+    ) -> None:
         self._body = body
+        self._prepare = prepare
         self._name = name
         self._label = name if label is None else label
         self._ctx = multiprocessing.get_context("spawn")
@@ -170,7 +182,10 @@ class ChildProcess:
             self._stop()
             parent, child = self._ctx.Pipe()
             self._process = self._ctx.Process(
-                target=_child_main, args=(self._body, child), name=self._name, daemon=True
+                target=_child_main,
+                args=(self._body, self._prepare, child),
+                name=self._name,
+                daemon=True,
             )
             self._process.start()
             child.close()

@@ -31,6 +31,7 @@ __all__ = [
     "arm_points",
     "build_frame",
     "frame_from_workspace",
+    "warm_engine_imports",
 ]
 
 #: The regions whose candidate boundary arcs the candidates layer shows (WF has
@@ -222,3 +223,21 @@ def frame_from_workspace(
         tolerance_readout=tolerance_text,
         tolerance_s=tolerance_s,
     )
+
+
+def warm_engine_imports() -> None:
+    """Import the modules the engine loads only when first needed (scipy.spatial, scipy.optimize).
+
+    ``import ftws`` leaves them out (0.3 s each); a long-running GUI imports
+    them once at its start, so that no frame of a drag waits for them (the
+    first boundary whose loops need an assignment stalled one frame by 0.5 s).
+
+    Examples
+    --------
+    >>> warm_engine_imports()
+    >>> import sys
+    >>> "scipy.optimize" in sys.modules and "scipy.spatial" in sys.modules
+    True
+    """
+    import scipy.optimize  # noqa: F401
+    import scipy.spatial  # noqa: F401

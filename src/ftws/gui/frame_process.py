@@ -37,7 +37,7 @@ from typing import Any
 from .child import ChildProcess, messages
 from .constants import FRAME_PROCESS_MIN_SHARE, FRAME_PROCESS_PROBE_S
 from .design import compute_design
-from .frame import Frame, UpdateRequest, frame_from_workspace
+from .frame import Frame, UpdateRequest, frame_from_workspace, warm_engine_imports
 from .layers import LayerCache
 
 __all__ = ["DEFAULT_FRAME_PROCESSES", "FrameProcess", "frame_body"]
@@ -101,7 +101,7 @@ class FrameProcess:
 
     def __init__(self, cache: LayerCache | None = None, *, start: bool = True) -> None:
         self.cache = LayerCache() if cache is None else cache
-        self._child = ChildProcess(frame_body, "ftws-frames", "frame")
+        self._child = ChildProcess(frame_body, "ftws-frames", "frame", prepare=warm_engine_imports)
         #: Frames this lane computed, and those of them computed on the calling thread
         #: instead of the process (the workspace did not pickle, or the process died).
         self.frames = 0

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import itertools
+from collections.abc import Iterator
 
 import numpy as np
 
@@ -28,22 +29,28 @@ ROBOTS = [  # the paper's robot with B = +-170 deg, and the Kinova-joint arm (is
 ]
 
 
-def test_pair_seeds_of_all_pairs_are_each_pairs_own() -> None:
-    # Issue 10: the meeting seeds of every pair of curves that are not circles
-    # (corner traces, nJ_i = 0 curves) are searched side by side; they must be
-    # exactly the seeds each pair finds alone (the same floats).
-    seeds = 0
+def _non_circular_candidates() -> Iterator[tuple[list[ParamCurve], float]]:
+    """Each robot's non-circular W2 and W3 candidates (samples prefetched), and its reach."""
     for robot in ROBOTS:
         scale = float(sum(robot.links))
         for region in ("W2", "W3"):
             params = [c for c in candidates(robot, region) if isinstance(c, ParamCurve)]
             prefetch_samples(params, scale)
-            data = {k: _polyline_data(c, scale) for k, c in enumerate(params)}
-            pairs = list(itertools.combinations(range(len(params)), 2))
-            for (i, j), (s, t) in zip(pairs, _all_pair_seeds(data, pairs, scale)):
-                s0, t0 = _pair_seeds(data[i], data[j], scale)
-                assert np.array_equal(s, s0) and np.array_equal(t, t0)
-                seeds += len(s0)
+            yield params, scale
+
+
+def test_pair_seeds_of_all_pairs_are_each_pairs_own() -> None:
+    # Issue 10: the meeting seeds of every pair of curves that are not circles
+    # (corner traces, nJ_i = 0 curves) are searched side by side; they must be
+    # exactly the seeds each pair finds alone (the same floats).
+    seeds = 0
+    for params, scale in _non_circular_candidates():
+        data = {k: _polyline_data(c, scale) for k, c in enumerate(params)}
+        pairs = list(itertools.combinations(range(len(params)), 2))
+        for (i, j), (s, t) in zip(pairs, _all_pair_seeds(data, pairs, scale)):
+            s0, t0 = _pair_seeds(data[i], data[j], scale)
+            assert np.array_equal(s, s0) and np.array_equal(t, t0)
+            seeds += len(s0)
     assert seeds > 0  # some pairs come close: the seeds themselves are compared
 
 
@@ -52,13 +59,9 @@ def test_self_crossing_seeds_of_all_curves_are_each_curves_own() -> None:
     # side by side (chord blocks never across two curves); they must be exactly
     # the seeds each curve finds alone, in the same order.
     seeds = 0
-    for robot in ROBOTS:
-        scale = float(sum(robot.links))
-        for region in ("W2", "W3"):
-            params = [c for c in candidates(robot, region) if isinstance(c, ParamCurve)]
-            prefetch_samples(params, scale)
-            for curve, (s, t) in zip(params, _all_self_seeds(params, scale)):
-                s0, t0 = _self_seeds(curve, scale)
-                assert np.array_equal(s, s0) and np.array_equal(t, t0)
-                seeds += len(s0)
+    for params, scale in _non_circular_candidates():
+        for curve, (s, t) in zip(params, _all_self_seeds(params, scale)):
+            s0, t0 = _self_seeds(curve, scale)
+            assert np.array_equal(s, s0) and np.array_equal(t, t0)
+            seeds += len(s0)
     assert seeds > 0  # some curves cross themselves: the seeds themselves are compared

@@ -38,6 +38,22 @@ def _bits(a: npt.NDArray[np.float64]) -> npt.NDArray[np.uint64]:
     return np.asarray(b)
 
 
+def _face_pairs(robot: Robot, locked: int) -> list[tuple[tuple[int, float], tuple[int, float]]]:
+    """Every pair of limit faces with ``locked`` held whose corners are traces.
+
+    Pairs whose two free joints are both joint 1 (concentric circles) are left out,
+    as boundaries.py leaves them out.
+    """
+    ranges = robot.ranges_locked(locked)
+    faces = [(j, v) for j in JOINTS if j != locked for v in ranges[j - 1].ends()]
+    return [
+        (a, b)
+        for k, a in enumerate(faces)
+        for b in faces[k + 1 :]
+        if not (6 - locked - a[0] == 1 and 6 - locked - b[0] == 1)
+    ]
+
+
 def test_corner_family_with_joint_2_or_3_locked_is_the_generic_one_bit_for_bit() -> None:
     # Issue 10: with joint 2 or 3 locked the corners of every member are computed
     # in one pass (_CornerFamily), and their points straight from the closed form;
@@ -48,13 +64,7 @@ def test_corner_family_with_joint_2_or_3_locked_is_the_generic_one_bit_for_bit()
     for robot in ROBOTS:
         for locked in (2, 3):
             ranges = robot.ranges_locked(locked)
-            faces = [(j, v) for j in JOINTS if j != locked for v in ranges[j - 1].ends()]
-            pairs = [
-                (a, b)
-                for k, a in enumerate(faces)
-                for b in faces[k + 1 :]
-                if not (6 - locked - a[0] == 1 and 6 - locked - b[0] == 1)
-            ]
+            pairs = _face_pairs(robot, locked)
             family, signs = corner_family(robot.links, locked, pairs, ranges)
             generic, generic_signs = _generic_corner_family(robot.links, locked, pairs, ranges)
             assert isinstance(family, _CornerFamily) and signs == generic_signs
@@ -110,13 +120,7 @@ def test_every_family_pickles_and_evaluates_the_same_after() -> None:
     for robot in ROBOTS:
         for locked in JOINTS:
             ranges = robot.ranges_locked(locked)
-            faces = [(j, v) for j in JOINTS if j != locked for v in ranges[j - 1].ends()]
-            pairs = [
-                (a, b)
-                for k, a in enumerate(faces)
-                for b in faces[k + 1 :]
-                if not (6 - locked - a[0] == 1 and 6 - locked - b[0] == 1)
-            ]
+            pairs = _face_pairs(robot, locked)
             if not pairs:
                 continue
             family, signs = corner_family(robot.links, locked, pairs, ranges)

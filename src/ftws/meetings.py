@@ -483,8 +483,21 @@ def _self_seeds(a: ParamCurve, scale: float) -> tuple[Array, Array]:
     m = len(p0)
     if m < 3:
         return none, none
-    d = p1 - p0
     i, j = _chord_pairs(p0, p1, CHORD_BOX_SLACK * scale)
+    i, j, u, v = _chord_crossings(p0, p1 - p0, i, j)
+    if not len(i):
+        return none, none
+    return ts[i] + u * (ts[i + 1] - ts[i]), ts[j] + v * (ts[j + 1] - ts[j])
+
+
+def _chord_crossings(
+    p0: Array, d: Array, i: IntArray, j: IntArray
+) -> tuple[IntArray, IntArray, Array, Array]:
+    """The pairs of chords ``(i, j)`` (from ``p0``, along ``d``) that cross, and where.
+
+    Returns the crossing pairs and, for each, the fraction along chord ``i`` and
+    along chord ``j`` (both in [0, 1]); parallel chords do not cross.
+    """
     r, q = d[i], d[j]
     w = p0[j] - p0[i]
     den = r[:, 0] * q[:, 1] - r[:, 1] * q[:, 0]
@@ -492,10 +505,7 @@ def _self_seeds(a: ParamCurve, scale: float) -> tuple[Array, Array]:
         u = (w[:, 0] * q[:, 1] - w[:, 1] * q[:, 0]) / den
         v = (w[:, 0] * r[:, 1] - w[:, 1] * r[:, 0]) / den
     hit = (den != 0) & (u >= 0) & (u <= 1) & (v >= 0) & (v <= 1)
-    if not hit.any():
-        return none, none
-    i, j, u, v = i[hit], j[hit], u[hit], v[hit]
-    return ts[i] + u * (ts[i + 1] - ts[i]), ts[j] + v * (ts[j + 1] - ts[j])
+    return i[hit], j[hit], u[hit], v[hit]
 
 
 def _all_self_seeds(curves: Sequence[ParamCurve], scale: float) -> list[tuple[Array, Array]]:
@@ -549,18 +559,9 @@ def _all_self_seeds(curves: Sequence[ParamCurve], scale: float) -> list[tuple[Ar
     i, j = i[keep], j[keep]
     order = np.lexsort((j, i))
     i, j = i[order], j[order]
-    # Crossing chords, as _self_seeds tests them.
-    d = p1 - p0
-    r, q = d[i], d[j]
-    w = p0[j] - p0[i]
-    den = r[:, 0] * q[:, 1] - r[:, 1] * q[:, 0]
-    with np.errstate(divide="ignore", invalid="ignore"):
-        u = (w[:, 0] * q[:, 1] - w[:, 1] * q[:, 0]) / den
-        v = (w[:, 0] * r[:, 1] - w[:, 1] * r[:, 0]) / den
-    hit = (den != 0) & (u >= 0) & (u <= 1) & (v >= 0) & (v <= 1)
-    if not hit.any():
+    i, j, u, v = _chord_crossings(p0, p1 - p0, i, j)  # as _self_seeds tests them
+    if not len(i):
         return out
-    i, j, u, v = i[hit], j[hit], u[hit], v[hit]
     si, sj = start[i], start[j]
     s_all = ts[si] + u * (ts[si + 1] - ts[si])
     t_all = ts[sj] + v * (ts[sj + 1] - ts[sj])

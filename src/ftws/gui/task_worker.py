@@ -147,7 +147,8 @@ class TaskChecker:
         try:
             # Only the worker's thread calls this: _sent cannot change in between.
             generation = self._child.start()
-            held = self._sent == (draft, generation)
+            sent = self._sent
+            held = sent is not None and sent[0] is draft and sent[1] == generation
             try:
                 reply = self._child.call((ws, None if held else draft))
             except (pickle.PicklingError, AttributeError, TypeError):

@@ -8,16 +8,18 @@ from collections.abc import Iterator
 import numpy as np
 
 from ftws.boundaries import candidates
-from ftws.curves import ParamCurve
+from ftws.curves import Arc, ParamCurve
 from ftws.meetings import (
     _all_pair_seeds,
     _all_self_seeds,
     _pair_seeds,
     _polyline_data,
     _self_seeds,
+    curve_arc_hits,
     prefetch_samples,
 )
 from ftws.robot import Robot
+from ftws.workspace import compute_robot
 
 ROBOTS = [  # the paper's robot with B = +-170 deg, and the Kinova-joint arm (issue 10)
     Robot.from_degrees([1, 2, 1], [(-11, 11), (-100, 100), (-150, 150)], [(-170, 170)] * 3),
@@ -65,3 +67,28 @@ def test_self_crossing_seeds_of_all_curves_are_each_curves_own() -> None:
             assert np.array_equal(s, s0) and np.array_equal(t, t0)
             seeds += len(s0)
     assert seeds > 0  # some curves cross themselves: the seeds themselves are compared
+
+
+def test_crossing_next_to_a_meeting_at_a_curves_end_is_found() -> None:
+    # L2 = 1.89, B = +-170 deg: the corner trace "q1=b,q1=b" ends on the circle
+    # "q2=a,q1=b" and crosses it again 0.004 rad of its parameter before (it dips
+    # 8e-6 inside between). Both crossings lie in the last coarse interval, whose
+    # even extra samples (6e-3 apart) missed the second: W2 fell back to the whole
+    # arrangement (exact_area False). The halvings towards the end find it.
+    artificial = [(-11, 11), (-100, 100), (-150, 150)]
+    robot = Robot.from_degrees([1, 1.89, 1], artificial, [(-170, 170)] * 3)
+    scale = float(sum(robot.links))
+    curves = candidates(robot, "W2")
+    corner = [c for c in curves if isinstance(c, ParamCurve) and c.family == "W2:corner q1=b,q1=b"]
+    circle = [
+        c
+        for c in curves
+        if isinstance(c, Arc)
+        and c.family == "W2:q2=a,q1=b"
+        and np.allclose(c.center, (-0.984807753, -1.716351822), atol=1e-8)
+    ]
+    assert corner and len(circle) == 1
+    hits = [t for (_, _), found in curve_arc_hits(corner, circle, scale).items() for t, _ in found]
+    assert any(abs(t - 1.7413413) < 1e-6 for t in hits), hits
+    assert any(abs(t - np.radians(100)) < 1e-12 for t in hits), hits
+    assert compute_robot(robot).regions["W2"].exact_area

@@ -57,6 +57,7 @@ from .tolerances import (
     TOUCH_SEARCH_ITERS,
     TOUCH_SEED_TOL,
     TWO_PI,
+    ZERO_END_HALVINGS,
     ZERO_END_SAMPLES,
 )
 
@@ -841,12 +842,14 @@ def curve_arc_hits(
             (ts[ki], ts[ki + 1], vals[ki, ai], vals[ki + 1, ai], owner[ki] * n_arcs + ai)
         )
     # A sample on the circle (often the curve's end, where it meets the arc) hides
-    # a crossing between it and its neighbour: sample such intervals finer.
+    # a crossing between it and its neighbour: sample such intervals finer, evenly
+    # and at halving distances from the sample on the circle (a crossing next to
+    # it, closer than the even spacing, shows between two of those).
     ki, ai = np.nonzero((zero[:-1] ^ zero[1:]) & pair[:, None])
     if len(ki):
-        frac = np.linspace(0.0, 1.0, ZERO_END_SAMPLES + 2)
-        tt = ts[ki, None] + frac[None] * (ts[ki + 1] - ts[ki])[:, None]
-        gv = g(tt.ravel(), np.repeat(owner[ki] * n_arcs + ai, len(frac))).reshape(tt.shape)
+        frac = _zero_end_fractions(zero[ki, ai])
+        tt = ts[ki, None] + frac * (ts[ki + 1] - ts[ki])[:, None]
+        gv = g(tt.ravel(), np.repeat(owner[ki] * n_arcs + ai, tt.shape[1])).reshape(tt.shape)
         gv[:, 0], gv[:, -1] = vals[ki, ai], vals[ki + 1, ai]
         live = np.abs(gv) > on
         r, c = np.nonzero(live[:, :-1] & live[:, 1:] & (np.sign(gv[:, :-1]) != np.sign(gv[:, 1:])))
@@ -892,6 +895,20 @@ def curve_arc_hits(
             continue
         hits.append((t, _to_param(arc, phi)))
     return {key: out[key] for key in sorted(out)}
+
+
+def _zero_end_fractions(zero_at_start: npt.NDArray[np.bool_]) -> Array:
+    """Where to sample an interval one of whose ends is on the circle, as fractions, (K, M).
+
+    Evenly spaced (ZERO_END_SAMPLES inside) and at ``2**-k`` of the interval
+    from the end on the circle (k = 1 .. ZERO_END_HALVINGS), in increasing order:
+    row ``k`` starts at 0 and ends at 1.
+    """
+    even = np.linspace(0.0, 1.0, ZERO_END_SAMPLES + 2)
+    near = np.ldexp(1.0, -np.arange(1, ZERO_END_HALVINGS + 1))
+    from_start = np.unique(np.concatenate([even, near]))
+    from_end = 1.0 - from_start[::-1]
+    return np.where(zero_at_start[:, None], from_start[None], from_end[None])
 
 
 def intersection_params(a: Curve, b: Curve, scale: float) -> list[tuple[float, float]]:

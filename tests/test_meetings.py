@@ -14,11 +14,13 @@ from ftws.meetings import (
     _all_self_seeds,
     _pair_seeds,
     _polyline_data,
+    _roots_and_minima,
     _self_seeds,
     curve_arc_hits,
     prefetch_samples,
 )
 from ftws.robot import Robot
+from ftws.tolerances import ROOT_ITERS
 from ftws.workspace import compute_robot
 
 ROBOTS = [  # the paper's robot with B = +-170 deg, and the Kinova-joint arm (issue 10)
@@ -92,3 +94,31 @@ def test_crossing_next_to_a_meeting_at_a_curves_end_is_found() -> None:
     assert any(abs(t - 1.7413413) < 1e-6 for t in hits), hits
     assert any(abs(t - np.radians(100)) < 1e-12 for t in hits), hits
     assert compute_robot(robot).regions["W2"].exact_area
+
+
+def test_a_bracket_on_an_undefined_stretch_stops_at_once() -> None:
+    # g is NaN inside the bracket (the curve is undefined there, next to its end on
+    # the circle): the root search used to step NaN through all ROOT_ITERS
+    # iterations, one call of every family each (B = +-170 deg: 28 of W2's 41).
+    calls: list[int] = []
+
+    def g(t: np.ndarray, idx: np.ndarray) -> np.ndarray:
+        calls.append(len(t))
+        return np.where(idx == 0, np.where(t < 0.999, 0.5 - t, np.nan), 0.25 - t)
+
+    brackets = [
+        (
+            np.array([0.0, 0.0]),
+            np.array([1.0, 1.0]),
+            np.array([0.5, 0.25]),
+            np.array([-1e-16, -0.75]),
+            np.array([0, 1]),
+        )
+    ]
+    roots, minima = _roots_and_minima(g, brackets, np.zeros(0), np.zeros(0), np.zeros(0, int), 1e-9)
+    assert minima is None and roots is not None
+    t, idx = roots
+    assert idx.tolist() == [0, 1]
+    assert np.isnan(t[0]) or abs(t[0] - 0.5) < 1e-12  # no root beyond a NaN, or the true one
+    assert abs(t[1] - 0.25) < 1e-12
+    assert len(calls) < ROOT_ITERS // 2

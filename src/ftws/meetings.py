@@ -753,6 +753,12 @@ def _roots_and_minima(
             ghi = np.where(live, nghi, ghi)
             side = np.where(live, np.where(same_lo, 1, -1), side)
             done |= (np.abs(hi - lo) < ROOT_PARAM_TOL) | (gt == 0)
+            # A bracket whose curve is undefined at the new point (NaN) has no root
+            # to find: it would only step NaN to the last iteration. It ends as NaN.
+            lost = live & np.isnan(gt)
+            if lost.any():
+                lo[lost] = hi[lost] = np.nan
+                done |= lost
         if minimise:
             # Keep the two sub-intervals beside the smallest |g| (8 times narrower).
             gm = gall[n_live:]

@@ -76,7 +76,7 @@ def test_crossing_next_to_a_meeting_at_a_curves_end_is_found() -> None:
     # "q2=a,q1=b" and crosses it again 0.004 rad of its parameter before (it dips
     # 8e-6 inside between). Both crossings lie in the last coarse interval, whose
     # even extra samples (6e-3 apart) missed the second: W2 fell back to the whole
-    # arrangement (exact_area False). The halvings towards the end find it.
+    # arrangement (exact_area False). Samples ever closer to the end find it.
     artificial = [(-11, 11), (-100, 100), (-150, 150)]
     robot = Robot.from_degrees([1, 1.89, 1], artificial, [(-170, 170)] * 3)
     scale = float(sum(robot.links))

@@ -57,7 +57,7 @@ from .tolerances import (
     TOUCH_SEARCH_ITERS,
     TOUCH_SEED_TOL,
     TWO_PI,
-    ZERO_END_HALVINGS,
+    ZERO_END_QUARTERINGS,
     ZERO_END_SAMPLES,
 )
 
@@ -849,8 +849,8 @@ def curve_arc_hits(
         )
     # A sample on the circle (often the curve's end, where it meets the arc) hides
     # a crossing between it and its neighbour: sample such intervals finer, evenly
-    # and at halving distances from the sample on the circle (a crossing next to
-    # it, closer than the even spacing, shows between two of those).
+    # and ever closer (fourfold) to the sample on the circle (a crossing next to it,
+    # closer than the even spacing, shows between two of those).
     ki, ai = np.nonzero((zero[:-1] ^ zero[1:]) & pair[:, None])
     if len(ki):
         frac = _zero_end_fractions(zero[ki, ai])
@@ -906,15 +906,23 @@ def curve_arc_hits(
 def _zero_end_fractions(zero_at_start: npt.NDArray[np.bool_]) -> Array:
     """Where to sample an interval one of whose ends is on the circle, as fractions, (K, M).
 
-    Evenly spaced (ZERO_END_SAMPLES inside) and at ``2**-k`` of the interval
-    from the end on the circle (k = 1 .. ZERO_END_HALVINGS), in increasing order:
-    row ``k`` starts at 0 and ends at 1.
+    Evenly spaced (ZERO_END_SAMPLES inside), and at ``4**-k`` of the interval
+    from the end on the circle (k = 2 .. ZERO_END_QUARTERINGS + 1, from below the
+    even spacing down to about 1e-9), in increasing order: each row starts at 0
+    and ends at 1.
     """
-    even = np.linspace(0.0, 1.0, ZERO_END_SAMPLES + 2)
-    near = np.ldexp(1.0, -np.arange(1, ZERO_END_HALVINGS + 1))
-    from_start = np.unique(np.concatenate([even, near]))
-    from_end = 1.0 - from_start[::-1]
-    return np.where(zero_at_start[:, None], from_start[None], from_end[None])
+    return np.where(zero_at_start[:, None], _FROM_START[None], _FROM_END[None])
+
+
+_FROM_START = np.unique(
+    np.concatenate(
+        [
+            np.linspace(0.0, 1.0, ZERO_END_SAMPLES + 2),
+            np.ldexp(1.0, -2 * np.arange(2, ZERO_END_QUARTERINGS + 2)),
+        ]
+    )
+)
+_FROM_END = 1.0 - _FROM_START[::-1]
 
 
 def intersection_params(a: Curve, b: Curve, scale: float) -> list[tuple[float, float]]:

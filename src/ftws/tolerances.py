@@ -111,7 +111,7 @@ __all__ = [
     "COPY_SAMPLES",
     "COPY_BISECT_STEPS",
     "ZERO_END_SAMPLES",
-    "ZERO_END_HALVINGS",
+    "ZERO_END_QUARTERINGS",
     "RUN_SAMPLES",
     "RUN_MAX_SPLIT",
     "RUN_REFINE_ROUNDS",
@@ -317,8 +317,8 @@ COPY_SAMPLES = 257
 COPY_BISECT_STEPS = 48
 #: Extra samples in a coarse interval that ends on a circle (a hidden crossing next to it).
 ZERO_END_SAMPLES = 16
-#: Halvings of such an interval towards its end on the circle, sampled too (a crossing right by it).
-ZERO_END_HALVINGS = 30
+#: Samples of such an interval 4, 16, ... times closer to its end on the circle (a crossing by it).
+ZERO_END_QUARTERINGS = 14
 #: Samples locating the runs where a non-circular candidate family is defined.
 RUN_SAMPLES = 181
 #: Most samples added in one gap between two of them, per round (see RUN_MAX_STEP).

@@ -10,6 +10,7 @@ from .arrangement import Arc, ParamCurve, Piece
 from .atlas import Atlas, AtlasCell, atlas, atlas_figure
 from .boundaries import candidates, candidates_w0, candidates_wi
 from .geojson import save_geojson, workspace_geojson
+from .gradient import AreaGradient
 from .kinematics import forward_kinematics, ik_2r, jacobian, joint_positions, null_vector
 from .membership import in_w0, in_wi, region_contains
 from .optimizer import OptimizeResult, optimize
@@ -38,6 +39,7 @@ from .workspace import Verdict, Workspace, compute, compute_robot
 
 __all__ = [
     "Arc",
+    "AreaGradient",
     "Atlas",
     "AtlasCell",
     "BoundaryPiece",

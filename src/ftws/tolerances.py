@@ -55,6 +55,7 @@ __all__ = [
     "DLS_DAMPING",
     "DLS_MIN_DAMPING",
     "REACH_SLACK",
+    "GRADIENT_STEP_LENGTH",
     # areas
     "AREA_ROUNDING",
     "CELL_AREA_ROUNDING",
@@ -98,9 +99,13 @@ __all__ = [
     "ROOT_COS_SLACK",
     "ON_SEGMENT_SLACK",
     "FACE_CLEARANCE",
+    "GRADIENT_PARTIAL_STEP",
+    "KINK_TOL",
     # degrees
     "FULL_CIRCLE_SLACK_DEG",
+    "GRADIENT_STEP_DEG",
     # counts
+    "GRADIENT_NODES",
     "CHECK_SAMPLES",
     "REFINE_STEPS",
     "DENSE_PAIRS",
@@ -199,6 +204,9 @@ DLS_MIN_DAMPING = 1e-6
 #: A task point beyond the reach (or inside the base's hole) by less than this is not refused.
 REACH_SLACK = 1e-12
 
+#: Step of the area gradient's finite-difference fallback for a link length.
+GRADIENT_STEP_LENGTH = 1e-6
+
 # -- areas, relative to the reach squared ----------------------------------------------------
 
 #: Rounding allowed between a polygon's area and the exact one, and below zero for an empty region.
@@ -290,15 +298,24 @@ ON_SEGMENT_SLACK = 1e-9
 #: A polygon face is labelled at a point this many chord errors from its edges where it can be.
 FACE_CLEARANCE = 4.0
 
+#: Step of the central differences of a closed-form radius in the area gradient (radians, lengths).
+GRADIENT_PARTIAL_STEP = 1e-6
+#: Two coincident arcs' area rates that differ by more than this (relative) make a kink.
+KINK_TOL = 1e-6
+
 # -- degrees, at the input edge ---------------------------------------------------------------
 
 #: A user range may exceed 360 degrees by this much (rounding) and count as the full circle.
 FULL_CIRCLE_SLACK_DEG = 1e-9
+#: Step of the area gradient's finite-difference fallback for a limit.
+GRADIENT_STEP_DEG = 1e-4
 
 # -- counts: samples and iterations ----------------------------------------------------------
 
 #: Points per piece at which the two-sided test is repeated to find a missed meeting point.
 CHECK_SAMPLES = 9
+#: Gauss-Legendre nodes per boundary piece in the area gradient's boundary integral.
+GRADIENT_NODES = 24
 #: Polygon refinements (each 10 times finer) before the arrangement-wide fallback.
 REFINE_STEPS = 5
 #: Up to this many pieces, close pairs are found from the full distance matrix.

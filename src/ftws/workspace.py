@@ -30,6 +30,7 @@ from .robot import Robot
 from .tolerances import CACHE_SIZE, DEFAULT_RESOLUTION
 
 if TYPE_CHECKING:
+    from .gradient import AreaGradient
     from .tasks import Task, TaskReport
     from .tolerance import ToleranceMap
 
@@ -187,6 +188,26 @@ class Workspace:
     def geometry(self, name: str) -> shapely.Geometry:
         """The region as a shapely Polygon or MultiPolygon (empty when the region is empty)."""
         return self.regions[check_region_name(name)].geometry
+
+    def area_gradient(self, name: str) -> AreaGradient:
+        """The derivative of a region's exact area by each link length and joint limit.
+
+        A boundary integral over the region's true pieces (each moves with the
+        limits and lengths that generate it, :mod:`ftws.gradient`): links per
+        unit length, limits ``(d/d lower, d/d upper)`` **per degree**. Where the
+        area has a kink in a parameter (listed in ``kinks``) that one gets the
+        central finite difference.
+
+        Examples
+        --------
+        >>> ws = compute((1, 2, 1), [(-11, 11), (-100, 100), (-150, 150)])
+        >>> g = ws.area_gradient("W1")
+        >>> round(g.artificial[0][0], 4), round(g.artificial[0][1], 4)  # narrower A1: W1 grows
+        (0.1379, -0.1379)
+        """
+        from .gradient import area_gradient
+
+        return area_gradient(self.robot, check_region_name(name), self.regions)
 
     def contains(self, name: str, xy: npt.ArrayLike) -> npt.NDArray[np.bool_]:
         """Exact membership of points, shape (N, 2) -> (N,) bool, by definitions (1)-(4).

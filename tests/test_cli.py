@@ -596,3 +596,32 @@ def test_optimize_expected_progress_label(
     assert main([*QUICK_OPTIMIZE, "--objective", "expected", *P, "--json"]) == 0
     capsys.readouterr()
     assert "100%  best expected area " in fake.getvalue()
+
+
+def test_gradient_table_and_json(
+    capsys: pytest.CaptureFixture[str], paper_ws: ftws.Workspace
+) -> None:
+    want = dict(paper_ws.area_gradient("W1").items())
+    assert main(["compute", *PAPER, "--gradient", "W1"]) == 0
+    out = capsys.readouterr().out
+    assert "d area(W1) / d parameter" in out
+    printed = {
+        line.split()[0]: float(line.split()[1])
+        for line in out.splitlines()
+        if len(line.split()) in (2, 3) and line.split()[0] in want
+    }
+    assert set(printed) == set(want)
+    for name, value in want.items():
+        assert printed[name] == pytest.approx(value, rel=1e-5, abs=1e-9)
+    sizes = [abs(v) for v in printed.values()]
+    assert sizes == sorted(sizes, reverse=True)  # the largest first
+    assert main(["compute", *PAPER, "--gradient", "--json"]) == 0  # WF by default
+    data = json.loads(capsys.readouterr().out)["gradient"]
+    assert data["region"] == "WF" and set(data["kinks"]) <= set(data["per_degree_and_length"])
+    wf = paper_ws.area_gradient("WF")
+    assert data["per_degree_and_length"] == pytest.approx(dict(wf.items()))
+
+
+def test_gradient_of_an_unknown_region_is_an_error(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["compute", *PAPER, "--gradient", "W7"]) == 2
+    _assert_one_line_error(capsys.readouterr().err, "region name", "W7")

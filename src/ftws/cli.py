@@ -53,6 +53,7 @@ from .design import (
     sweep_values,
 )
 from .export import figure_bytes, title_from_robot
+from .gradient import AreaGradient
 from .names import REGION_NAMES
 from .probabilities import failure_weights
 from .robot import Design
@@ -105,7 +106,27 @@ def _add_compute_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="FILE",
         help="write the regions and the tolerance map's cells as a GeoJSON FeatureCollection",
     )
+    parser.add_argument(
+        "--gradient",
+        metavar="REGION",
+        nargs="?",
+        const="WF",
+        help="also print the derivative of a region's area (default WF) by each link length "
+        "and limit (per degree), the largest first",
+    )
     add_probability_arguments(parser)
+
+
+def _gradient_table(g: AreaGradient) -> str:
+    """The derivatives of one region's area, the largest in size first."""
+    lines = [
+        f"d area({g.region}) / d parameter: links per unit length, limits per degree"
+        + (" (* a kink: the mean of both sides)" if g.kinks else ""),
+        f"{'parameter':<12}{'d area':>14}",
+    ]
+    for name, value in sorted(g.items(), key=lambda item: -abs(item[1])):
+        lines.append(f"{name:<12}{value:>14.6g}" + (" *" if name in g.kinks else ""))
+    return "\n".join(lines)
 
 
 def _map_rows(ws: Workspace, weights: tuple[float, ...] | None) -> list[dict[str, object]]:
@@ -165,9 +186,17 @@ def _run_compute(args: argparse.Namespace) -> int:
 
     rows = _map_rows(ws, weights) if args.map else None
     expected = None if weights is None else ws.expected_area(**probabilities)
+    gradient = None if args.gradient is None else ws.area_gradient(args.gradient)
     if args.json:
         payload = dict(ws.summary())
         payload["wf_percent_of_w0"] = _wf_percent_of_w0(ws)
+        if gradient is not None:
+            payload["gradient"] = {
+                "region": gradient.region,
+                "per_degree_and_length": dict(gradient.items()),
+                "kinks": list(gradient.kinks),
+                "method": gradient.method,
+            }
         if rows is not None:
             payload["tolerance_map"] = rows
         if weights is not None:
@@ -176,6 +205,8 @@ def _run_compute(args: argparse.Namespace) -> int:
         print(json.dumps(payload, indent=2))
         return 0
     lines = [_table(ws)]
+    if gradient is not None:
+        lines += ["", _gradient_table(gradient)]
     if rows is not None:
         lines += ["", _map_table(rows, weights)]
     if weights is not None:

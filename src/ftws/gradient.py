@@ -80,6 +80,20 @@ class AreaGradient:
     method: str
     kinks: tuple[str, ...] = ()
 
+    def items(self) -> list[tuple[str, float]]:
+        """``(name, derivative)`` for each parameter: ``L1``..``L3``, ``A1.lo``..``A3.hi``, ``B..``.
+
+        >>> g = AreaGradient("W0", (1.0, 2.0, 3.0), ((0.0, 0.5),) * 3, (None,) * 3, "boundary")
+        >>> g.items()[:4]
+        [('L1', 1.0), ('L2', 2.0), ('L3', 3.0), ('A1.lo', 0.0)]
+        """
+        out = [(f"L{k}", v) for k, v in zip(JOINTS, self.links)]
+        for letter, pairs in (("A", self.artificial), ("B", self.physical)):
+            for j, pair in zip(JOINTS, pairs):
+                if pair is not None:
+                    out += [(f"{letter}{j}.lo", pair[0]), (f"{letter}{j}.hi", pair[1])]
+        return out
+
 
 def _phis(q: Array) -> Array:
     """Absolute link angles ``q1, q1 + q2, q1 + q2 + q3``, shape (..., 3)."""

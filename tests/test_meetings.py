@@ -122,3 +122,29 @@ def test_a_bracket_on_an_undefined_stretch_stops_at_once() -> None:
     assert np.isnan(t[0]) or abs(t[0] - 0.5) < 1e-12  # no root beyond a NaN, or the true one
     assert abs(t[1] - 0.25) < 1e-12
     assert len(calls) < ROOT_ITERS // 2
+
+
+def test_tangency_next_to_a_curves_first_sample_is_found() -> None:
+    # L2 = 1.57, B = +-170 deg: the corner trace "q1=b,q3=b" starts on the
+    # box-corner circle and touches the circle "q3=b,nJ3=0" 0.008 of its parameter
+    # later, before its second coarse sample: |g| falls from the first sample on,
+    # and only interior samples were taken as the seeds of a tangency.
+    artificial = [(-11, 11), (-100, 100), (-150, 150)]
+    robot = Robot.from_degrees([1, 1.57, 1], artificial, [(-170, 170)] * 3)
+    scale = float(sum(robot.links))
+    curves = candidates(robot, "W2")
+    corner = [c for c in curves if isinstance(c, ParamCurve) and c.family == "W2:corner q1=b,q3=b"]
+    circle = [
+        c
+        for c in curves
+        if isinstance(c, Arc)
+        and c.family == "W2:q3=b,nJ3=0"
+        and np.allclose(c.center, (0.0, 0.0))
+        and abs(c.radius - 1.610412692808453) < 1e-9
+    ]
+    assert corner and circle
+    hits = [t for found in curve_arc_hits(corner, circle[:1], scale).values() for t, _ in found]
+    assert any(abs(t - 0.2884605) < 1e-6 for t in hits), hits
+    # With L2 = 1.56 that tangency was the one thing missing: W2 is exact now.
+    other = Robot.from_degrees([1, 1.56, 1], artificial, [(-170, 170)] * 3)
+    assert compute_robot(other).regions["W2"].exact_area

@@ -875,8 +875,31 @@ def curve_arc_hits(
         )
         gk, ga = np.nonzero(mid_ok)
         gk = gk + 1
+    lo_k, hi_k = gk - 1, gk + 1
+    # A curve's first or last sample nearest the circle, off it, with |g| growing
+    # inwards: a tangency may lie between it and its neighbour (a corner trace
+    # that starts on one circle and touches another right after).
+    if len(ts) > 1:
+        first = np.flatnonzero(np.r_[True, ~pair])  # each curve's first sample
+        last = np.flatnonzero(np.r_[~pair, True])
+        ends, nexts = np.r_[first, last], np.r_[first + 1, last - 1]
+        inside = (nexts >= 0) & (nexts < len(ts))
+        inside[inside] &= owner[nexts[inside]] == owner[ends[inside]]
+        ends, nexts = ends[inside], nexts[inside]
+        end_ok = (
+            (absv[ends] <= absv[nexts])
+            & (sign[ends] == sign[nexts])
+            & ~zero[ends]
+            & (absv[ends] < TOUCH_SEED_TOL * scale)
+        )
+        ek, ea = np.nonzero(end_ok)
+        if len(ek):
+            e_lo = np.minimum(ends[ek], nexts[ek])
+            e_hi = np.maximum(ends[ek], nexts[ek])
+            lo_k, hi_k = np.r_[lo_k, e_lo], np.r_[hi_k, e_hi]
+            gk, ga = np.r_[gk, ends[ek]], np.r_[ga, ea]
     roots, tangent = _roots_and_minima(
-        g, brackets, ts[gk - 1], ts[gk + 1], owner[gk] * n_arcs + ga, on
+        g, brackets, ts[lo_k], ts[hi_k], owner[gk] * n_arcs + ga, on
     )
     for found in (roots, tangent):
         if found is not None:

@@ -36,6 +36,7 @@ from .tolerances import (
     CHORD_BLOCK,
     CHORD_BOX_SLACK,
     CURVE_COARSE_ERROR,
+    END_PROBE,
     HIT_PARAM_TOL,
     JUNCTION_TOL,
     LM_DAMPING_STALL,
@@ -894,13 +895,17 @@ def curve_arc_hits(
         )
         ek, ea = np.nonzero(end_ok)
         if len(ek):
+            # Only where |g| falls as the curve leaves that end can it touch zero
+            # before the neighbour: one probe next to the end keeps those.
+            probe = ts[ends[ek]] + END_PROBE * (ts[nexts[ek]] - ts[ends[ek]])
+            falls = np.abs(g(probe, owner[ends[ek]] * n_arcs + ea)) < absv[ends[ek], ea]
+            ek, ea = ek[falls], ea[falls]
+        if len(ek):
             e_lo = np.minimum(ends[ek], nexts[ek])
             e_hi = np.maximum(ends[ek], nexts[ek])
             lo_k, hi_k = np.r_[lo_k, e_lo], np.r_[hi_k, e_hi]
             gk, ga = np.r_[gk, ends[ek]], np.r_[ga, ea]
-    roots, tangent = _roots_and_minima(
-        g, brackets, ts[lo_k], ts[hi_k], owner[gk] * n_arcs + ga, on
-    )
+    roots, tangent = _roots_and_minima(g, brackets, ts[lo_k], ts[hi_k], owner[gk] * n_arcs + ga, on)
     for found in (roots, tangent):
         if found is not None:
             found_t.append(found[0])

@@ -101,6 +101,7 @@ __all__ = [
     "FACE_CLEARANCE",
     "GRADIENT_PARTIAL_STEP",
     "KINK_TOL",
+    "END_PROBE",
     # degrees
     "FULL_CIRCLE_SLACK_DEG",
     "GRADIENT_STEP_DEG",
@@ -302,6 +303,8 @@ FACE_CLEARANCE = 4.0
 GRADIENT_PARTIAL_STEP = 1e-6
 #: Two coincident arcs' area rates that differ by more than this (relative) make a kink.
 KINK_TOL = 1e-6
+#: Where, as a fraction of its first or last coarse interval, a curve is probed for |g| falling.
+END_PROBE = 1e-6
 
 # -- degrees, at the input edge ---------------------------------------------------------------
 

@@ -370,9 +370,13 @@ def test_layers_updated_in_place_draw_like_new_ones(page) -> None:
         _press(tab, "Fig. 2(b)")  # back to l2 = 2, A3 = +-90 deg
         _wait_for_text(tab, "split into 2 pieces")
         _reset(tab)
-        # Identical scenes render identically, up to the camera: the fit after the
-        # reach changed (l2 = 2.6) and changed back can land a fraction of a pixel
-        # away, so each pixel is compared with the reference's within one pixel;
+        # The camera as for the reference: the automatic fits after the reach changed
+        # (l2 = 2.6) and changed back can land a pixel or two away (CI saw it), so
+        # fit the view the way the reference was fitted.
+        _press(tab, "Fit view")
+        # Identical scenes render identically, up to the camera: a fit can still
+        # land a fraction of a pixel away, so each pixel is compared with the
+        # reference's within one pixel;
         # 0.1 % leaves room for antialiasing noise. On a loaded machine the last
         # layers can arrive after two equal screenshots: wait for the picture to
         # settle on the reference, which it never does if an update draws otherwise.

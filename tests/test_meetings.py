@@ -23,6 +23,8 @@ from ftws.robot import Robot
 from ftws.tolerances import ROOT_ITERS
 from ftws.workspace import compute_robot
 
+FIG1_ARTIFICIAL = [(-11, 11), (-100, 100), (-150, 150)]
+
 ROBOTS = [  # the paper's robot with B = +-170 deg, and the Kinova-joint arm (issue 10)
     Robot.from_degrees([1, 2, 1], [(-11, 11), (-100, 100), (-150, 150)], [(-170, 170)] * 3),
     Robot.from_degrees(
@@ -71,28 +73,44 @@ def test_self_crossing_seeds_of_all_curves_are_each_curves_own() -> None:
     assert seeds > 0  # some curves cross themselves: the seeds themselves are compared
 
 
+def _b170_hits(
+    l2: float, corner_family: str, circle_family: str, center: tuple[float, float], radius: float
+) -> tuple[list[float], int]:
+    """The paper robot with l2 and B = +-170 deg: where a W2 corner trace meets a circle.
+
+    Returns the corner members' parameters at the meetings with the first circle
+    of ``circle_family`` about ``center`` (of ``radius``, 0 for any), and how
+    many such circles there are.
+    """
+    robot = Robot.from_degrees([1, l2, 1], FIG1_ARTIFICIAL, [(-170, 170)] * 3)
+    curves = candidates(robot, "W2")
+    corner = [c for c in curves if isinstance(c, ParamCurve) and c.family == corner_family]
+    circle = [
+        c
+        for c in curves
+        if isinstance(c, Arc)
+        and c.family == circle_family
+        and np.allclose(c.center, center, atol=1e-8)
+        and (radius == 0 or abs(c.radius - radius) < 1e-9)
+    ]
+    assert corner and circle
+    found = curve_arc_hits(corner, circle[:1], float(sum(robot.links))).values()
+    return [t for hits in found for t, _ in hits], len(circle)
+
+
 def test_crossing_next_to_a_meeting_at_a_curves_end_is_found() -> None:
     # L2 = 1.89, B = +-170 deg: the corner trace "q1=b,q1=b" ends on the circle
     # "q2=a,q1=b" and crosses it again 0.004 rad of its parameter before (it dips
     # 8e-6 inside between). Both crossings lie in the last coarse interval, whose
     # even extra samples (6e-3 apart) missed the second: W2 fell back to the whole
     # arrangement (exact_area False). Samples ever closer to the end find it.
-    artificial = [(-11, 11), (-100, 100), (-150, 150)]
-    robot = Robot.from_degrees([1, 1.89, 1], artificial, [(-170, 170)] * 3)
-    scale = float(sum(robot.links))
-    curves = candidates(robot, "W2")
-    corner = [c for c in curves if isinstance(c, ParamCurve) and c.family == "W2:corner q1=b,q1=b"]
-    circle = [
-        c
-        for c in curves
-        if isinstance(c, Arc)
-        and c.family == "W2:q2=a,q1=b"
-        and np.allclose(c.center, (-0.984807753, -1.716351822), atol=1e-8)
-    ]
-    assert corner and len(circle) == 1
-    hits = [t for (_, _), found in curve_arc_hits(corner, circle, scale).items() for t, _ in found]
+    hits, n_circles = _b170_hits(
+        1.89, "W2:corner q1=b,q1=b", "W2:q2=a,q1=b", (-0.984807753, -1.716351822), 0.0
+    )
+    assert n_circles == 1
     assert any(abs(t - 1.7413413) < 1e-6 for t in hits), hits
     assert any(abs(t - np.radians(100)) < 1e-12 for t in hits), hits
+    robot = Robot.from_degrees([1, 1.89, 1], FIG1_ARTIFICIAL, [(-170, 170)] * 3)
     assert compute_robot(robot).regions["W2"].exact_area
 
 
@@ -129,22 +147,10 @@ def test_tangency_next_to_a_curves_first_sample_is_found() -> None:
     # box-corner circle and touches the circle "q3=b,nJ3=0" 0.008 of its parameter
     # later, before its second coarse sample: |g| falls from the first sample on,
     # and only interior samples were taken as the seeds of a tangency.
-    artificial = [(-11, 11), (-100, 100), (-150, 150)]
-    robot = Robot.from_degrees([1, 1.57, 1], artificial, [(-170, 170)] * 3)
-    scale = float(sum(robot.links))
-    curves = candidates(robot, "W2")
-    corner = [c for c in curves if isinstance(c, ParamCurve) and c.family == "W2:corner q1=b,q3=b"]
-    circle = [
-        c
-        for c in curves
-        if isinstance(c, Arc)
-        and c.family == "W2:q3=b,nJ3=0"
-        and np.allclose(c.center, (0.0, 0.0))
-        and abs(c.radius - 1.610412692808453) < 1e-9
-    ]
-    assert corner and circle
-    hits = [t for found in curve_arc_hits(corner, circle[:1], scale).values() for t, _ in found]
+    hits, _ = _b170_hits(
+        1.57, "W2:corner q1=b,q3=b", "W2:q3=b,nJ3=0", (0.0, 0.0), 1.610412692808453
+    )
     assert any(abs(t - 0.2884605) < 1e-6 for t in hits), hits
     # With L2 = 1.56 that tangency was the one thing missing: W2 is exact now.
-    other = Robot.from_degrees([1, 1.56, 1], artificial, [(-170, 170)] * 3)
+    other = Robot.from_degrees([1, 1.56, 1], FIG1_ARTIFICIAL, [(-170, 170)] * 3)
     assert compute_robot(other).regions["W2"].exact_area

@@ -36,6 +36,7 @@ import numpy.typing as npt
 
 from .angles import JointLimits
 from .curves import Arc, ParamCurve
+from .kinematics import forward_kinematics
 from .meetings import arc_param
 from .membership import locked_configurations
 from .names import JOINTS, PRE_FAILURE, locked_joint
@@ -87,11 +88,11 @@ class AreaGradient:
         >>> g.items()[:4]
         [('L1', 1.0), ('L2', 2.0), ('L3', 3.0), ('A1.lo', 0.0)]
         """
-        out = [(f"L{k}", v) for k, v in zip(JOINTS, self.links)]
-        for letter, pairs in (("A", self.artificial), ("B", self.physical)):
+        out = [(_param_name(("link", k)), v) for k, v in zip(JOINTS, self.links)]
+        for kind, pairs in (("artificial", self.artificial), ("physical", self.physical)):
             for j, pair in zip(JOINTS, pairs):
                 if pair is not None:
-                    out += [(f"{letter}{j}.lo", pair[0]), (f"{letter}{j}.hi", pair[1])]
+                    out += [(_param_name((kind, j, end)), pair[end]) for end in (0, 1)]
         return out
 
 
@@ -216,8 +217,6 @@ def _concentric_rates(
     agreeing) and so the radius, ``dr*/dp = r_a,p + r_a,theta dtheta*/dp``; the
     partial derivatives of the closed-form radius are taken by central differences.
     """
-    from .kinematics import forward_kinematics
-
     j = next(k for k in JOINTS if k not in (1, locked))
     lim = ranges[j - 1]
     theta = arc.fixed[locked - 1]
@@ -270,8 +269,6 @@ def _concentric_rates(
 
 def _other_branch(robot: Robot, qa: Array, locked: int) -> Array:
     """The second elbow branch reaching the same points at the same lock angles as ``qa``."""
-    from .kinematics import forward_kinematics
-
     pts = forward_kinematics(robot.links, qa)
     theta = qa[:, locked - 1][:, None]
     full = [JointLimits.full()] * 3
@@ -314,10 +311,7 @@ def boundary_gradient(
         span = piece.tb - piece.ta
         t = piece.ta + span * shape
         curve = piece.curve
-        rates = {
-            key: float(span * np.dot(dshape, rate))
-            for key, rate in _piece_rates(robot, bp.family, t, curve, bp.orientation).items()
-        }
+        rates = _integral(_piece_rates(robot, bp.family, t, curve, bp.orientation), span, dshape)
         if isinstance(curve, Arc):
             mid = np.array([0.5 * (piece.ta + piece.tb)])
             for other in own + arcs_of.get(bp.family.partition(":")[0], []):
@@ -328,12 +322,8 @@ def boundary_gradient(
                     or not np.isfinite(arc_param(mid, other.phi0, other.span))[0]
                 ):
                     continue
-                others = {
-                    key: float(span * np.dot(dshape, rate))
-                    for key, rate in _piece_rates(
-                        robot, other.family, t, other, bp.orientation
-                    ).items()
-                }
+                other_rates = _piece_rates(robot, other.family, t, other, bp.orientation)
+                others = _integral(other_rates, span, dshape)
                 for key in set(rates) | set(others):
                     a, b = rates.get(key, 0.0), others.get(key, 0.0)
                     if abs(a - b) > KINK_TOL * (abs(a) + abs(b)) + AREA_ROUNDING:
@@ -341,6 +331,11 @@ def boundary_gradient(
         for key, value in rates.items():
             total[key] = total.get(key, 0.0) + value
     return total, kinks
+
+
+def _integral(rates: dict[Param, Array], span: float, weights: Array) -> dict[Param, float]:
+    """Each rate's quadrature over a piece of parameter length ``span``."""
+    return {key: float(span * np.dot(weights, rate)) for key, rate in rates.items()}
 
 
 def area_gradient(robot: Robot, name: str, regions: dict[str, Region]) -> AreaGradient:

@@ -148,3 +148,21 @@ def test_gradient_of_an_empty_region_is_zero() -> None:
     assert ws.area("W3") == 0.0
     g = ws.area_gradient("W3")
     assert np.allclose(g.links, 0.0) and all(p == (0.0, 0.0) for p in g.artificial)
+
+
+def test_finite_differences_at_a_shared_end_are_one_sided() -> None:
+    # A3's lower end is B3's: a step of B3.lo up, or of A3.lo down, is not a valid
+    # design. Those get the one-sided difference from the valid side.
+    args = ([1, 1.7, 0.8], [(-13, 9), (-95, 104), (-140, 151)], [None, None, (-140, 165)], [1, 2])
+    ws = ftws.compute(*args)
+    regions = dict(ws.regions, W2=replace(ws.regions["W2"], exact_area=False))
+    g = area_gradient(ws.robot, "W2", regions)
+    assert g.method == "finite differences"
+    h = STEP_DEG
+    base = ws.area("W2")
+    down = ftws.compute(args[0], args[1], [None, None, (-140 - h, 165)], args[3]).area("W2")
+    phys3 = g.physical[2]
+    assert phys3 is not None
+    assert phys3[0] == pytest.approx((base - down) / h, rel=1e-6, abs=1e-9)
+    exact = ws.area_gradient("W2")
+    assert g.links == pytest.approx(exact.links, rel=1e-5, abs=1e-6)

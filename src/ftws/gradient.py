@@ -391,45 +391,53 @@ def _param_name(key: Param) -> str:
 
 
 def _finite_differences(robot: Robot, name: str, only: set[Param] | None) -> dict[Param, float]:
-    """Central differences of the area for each parameter (all when ``only`` is None)."""
+    """Central differences of the area for each parameter (all when ``only`` is None).
+
+    Where one side of a step is not a valid design (a physical limit moved
+    inside the artificial range it bounds), the difference is one-sided.
+    """
     from .workspace import compute_robot
 
     d = robot.design()
 
-    def area(links: list[float], art: list[list[float]], phys: list[list[float] | None]) -> float:
-        other = Robot.from_degrees(links, art, phys, d.failures)
-        return compute_robot(other).area(name)
+    def slope(key: Param, h: float, per: float) -> float:
+        """The area's slope in ``key``, stepped by ``h`` (its unit) and divided by ``per``."""
+        values: list[float | None] = []
+        for s in (h, -h):
+            links = list(d.links)
+            art = [list(a) for a in d.artificial]
+            phys = [None if b is None else list(b) for b in d.physical]
+            if key[0] == "link":
+                links[int(key[1]) - 1] += s  # type: ignore[call-overload]
+            else:
+                row = (art if key[0] == "artificial" else phys)[int(key[1]) - 1]  # type: ignore[call-overload]
+                assert row is not None
+                row[int(key[2])] += s  # type: ignore[call-overload]
+            try:
+                other = Robot.from_degrees(links, art, phys, d.failures)
+            except ValueError:
+                values.append(None)
+                continue
+            values.append(compute_robot(other).area(name))
+        up, down = values
+        if up is None and down is None:
+            return 0.0
+        if up is None or down is None:
+            base = compute_robot(robot).area(name)
+            return (up - base) / per if up is not None else (base - down) / per  # type: ignore[operator]
+        return (up - down) / (2 * per)
 
-    def base() -> tuple[list[float], list[list[float]], list[list[float] | None]]:
-        phys = [None if b is None else list(b) for b in d.physical]
-        return list(d.links), [list(a) for a in d.artificial], phys
-
-    out: dict[Param, float] = {}
-    h_len = GRADIENT_STEP_LENGTH * robot.reach
-    for k in JOINTS:
-        if only is not None and ("link", k) not in only:
-            continue
-        values = []
-        for s in (h_len, -h_len):
-            links, art, phys = base()
-            links[k - 1] += s
-            values.append(area(links, art, phys))
-        out[("link", k)] = (values[0] - values[1]) / (2 * h_len)
-    h = GRADIENT_STEP_DEG
+    keys: list[Param] = [("link", k) for k in JOINTS]
     for kind in ("artificial", "physical"):
         for j in JOINTS:
             lim = robot.artificial[j - 1] if kind == "artificial" else robot.physical[j - 1]
-            if lim is None or lim.is_full:
-                continue
-            for end in (0, 1):
-                if only is not None and (kind, j, end) not in only:
-                    continue
-                values = []
-                for s in (h, -h):
-                    links, art, phys = base()
-                    row = art[j - 1] if kind == "artificial" else phys[j - 1]
-                    assert row is not None
-                    row[end] += s
-                    values.append(area(links, art, phys))
-                out[(kind, j, end)] = (values[0] - values[1]) / (2 * math.radians(h))
-    return out
+            if lim is not None and not lim.is_full:
+                keys += [(kind, j, 0), (kind, j, 1)]
+    h_len = GRADIENT_STEP_LENGTH * robot.reach
+    return {
+        key: slope(key, h_len, h_len)
+        if key[0] == "link"
+        else slope(key, GRADIENT_STEP_DEG, math.radians(GRADIENT_STEP_DEG))
+        for key in keys
+        if only is None or key in only
+    }
